@@ -1,0 +1,102 @@
+//! Run drivers: fixed-step integration from a state to an end time, calling
+//! an observer at every sample time. Recording lives here, not in the
+//! steppers; the observer decides what to keep, so memory stays bounded.
+
+use crate::error::{Error, Result};
+use crate::model::{Model, State};
+use crate::scheme::Stepper;
+use std::time::Instant;
+
+/// What to run: the scheme, its step, the end time and the sampling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    /// Scheme name from the registry.
+    pub scheme: String,
+    /// Requested time step (s); reduced so that it divides `sample_s`.
+    pub dt_s: f64,
+    /// End time (s).
+    pub t_end_s: f64,
+    /// Output interval (s).
+    pub sample_s: f64,
+}
+
+/// Work done by a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunStats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Explicit right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// Step actually used (s).
+    pub dt_s: f64,
+    /// Wall time of the stepping (s), excluding set-up.
+    pub wall_s: f64,
+    /// Wall time of the set-up (factorisations) (s).
+    pub setup_s: f64,
+}
+
+/// Integrate `state` to `cfg.t_end_s`, calling `observe` at the start and
+/// after each sample interval. Stops with [`Error::BlowUp`] (naming the time
+/// and cause) on a non-finite value or `c <= -1`.
+pub fn run<F>(model: &Model, state: &mut State, cfg: &RunConfig, mut observe: F) -> Result<RunStats>
+where
+    F: FnMut(&Model, &State) -> Result<()>,
+{
+    if !(cfg.sample_s.is_finite() && cfg.sample_s > 0.0) {
+        return Err(Error::InvalidParameter {
+            field: "sample_s",
+            value: cfg.sample_s.to_string(),
+            reason: "must be positive and finite",
+        });
+    }
+    if !(cfg.dt_s.is_finite() && cfg.dt_s > 0.0) {
+        return Err(Error::InvalidParameter {
+            field: "dt_s",
+            value: cfg.dt_s.to_string(),
+            reason: "must be positive and finite",
+        });
+    }
+    let span = cfg.t_end_s - state.t_s;
+    if !(span.is_finite() && span >= 0.0) {
+        return Err(Error::InvalidParameter {
+            field: "t_end_s",
+            value: cfg.t_end_s.to_string(),
+            reason: "must be finite and not before the start time",
+        });
+    }
+    let samples = (span / cfg.sample_s).round() as u64;
+    if ((samples as f64) * cfg.sample_s - span).abs() > 1e-9 * span.max(1.0) {
+        return Err(Error::Invalid(format!(
+            "t_end_s - t_start ({span} s) is not a whole number of sample intervals ({} s)",
+            cfg.sample_s
+        )));
+    }
+    let per_sample = (cfg.sample_s / cfg.dt_s - 1e-9).ceil().max(1.0) as u64;
+    let dt = cfg.sample_s / per_sample as f64;
+    let t_setup = Instant::now();
+    let mut stepper = Stepper::new(&cfg.scheme, model, dt)?;
+    let setup_s = t_setup.elapsed().as_secs_f64();
+    state.check()?;
+    observe(model, state)?;
+    let t0 = state.t_s;
+    let start = Instant::now();
+    let mut steps = 0u64;
+    for k in 1..=samples {
+        for _ in 0..per_sample {
+            stepper.step(model, state, dt)?;
+            steps += 1;
+            state.check()?;
+        }
+        // Snap the clock to the sample grid (no drift from repeated addition).
+        state.t_s = t0 + k as f64 * cfg.sample_s;
+        state.check()?;
+        observe(model, state)?;
+    }
+    Ok(RunStats {
+        steps,
+        rhs_evals: stepper.rhs_evals(),
+        dt_s: dt,
+        wall_s: start.elapsed().as_secs_f64(),
+        setup_s,
+    })
+}

@@ -1,0 +1,29 @@
+//! # porodrop solver
+//!
+//! The numerical core: a Chebyshev–Lobatto [`grid`], the validated model
+//! [`params`], the reduced two-field [`model`] of `shared/design/model.md`,
+//! the time [`scheme`]s (the paper's Appendix A scheme and IMEX schemes),
+//! [`stability`] of the homogeneous steady state, the run [`driver`] and
+//! [`diagnostics`].
+//!
+//! Units throughout: micrometres (µm), seconds (s), and the paper's
+//! parameter units (Appendix C) as they stand.
+//!
+//! **Architecture invariant:** this crate knows nothing of files, Parquet or
+//! plots. It takes parameters and returns numbers.
+
+pub mod diagnostics;
+pub mod driver;
+pub mod error;
+pub mod grid;
+pub mod initial;
+pub mod linalg;
+pub mod model;
+pub mod params;
+pub mod scheme;
+pub mod stability;
+
+pub use error::{Error, Result};
+pub use grid::Grid;
+pub use model::{Mechanics, Model, State};
+pub use params::Params;

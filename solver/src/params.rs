@@ -1,0 +1,215 @@
+//! Model parameters: the paper's Appendix C table as defaults, loadable from
+//! TOML (unknown keys rejected), validated with one clear error per problem.
+//!
+//! Units are those of the paper's table, used as the numbers stand
+//! (lengths µm, times s, masses kg).
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Physical and numerical parameters of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Number of Chebyshev–Lobatto nodes `N` (paper: 120).
+    pub n: usize,
+    /// Time step `Δt` (s) of fixed-step schemes (paper: 0.001).
+    pub dt_s: f64,
+    /// Regulator diffusion `D_c` (µm²/s) (paper: 200).
+    pub diffusion_um2_s: f64,
+    /// Droplet length `L` (µm) (paper: 125).
+    pub length_um: f64,
+    /// Gel volume fraction `ρ_g` in (0, 1); the fluid fraction is `1 - ρ_g` (paper: 0.5).
+    pub rho_g: f64,
+    /// Gel viscosity `η_g` (kg/(µm s)) (paper: 1e-2).
+    pub eta_g: f64,
+    /// Fluid viscosity `η_f` (kg/(µm s)) (paper: 2e-8).
+    pub eta_f: f64,
+    /// Interphase friction `β` (kg/(µm³ s)) (paper: 1e-4).
+    pub beta: f64,
+    /// Young's modulus `E` (kg/(µm s²)) (paper: 0.01).
+    pub youngs_modulus: f64,
+    /// Péclet number `Pe = ξ / (D_c β)` (dimensionless) (paper: 6).
+    pub pe: f64,
+    /// Substrate friction `γ` (kg/s, as the paper quotes it) (paper: 1e-5).
+    pub gamma: f64,
+    /// Homogeneous regulator concentration `c_0` (dimensionless) (paper: 1).
+    pub c0: f64,
+    /// Homogeneous active stress `T_0` (kg/(µm s²)); not given in the paper.
+    /// It only shifts the pressure by a constant, so it affects no
+    /// observable but `p`; default 0.
+    pub t0: f64,
+}
+
+impl Default for Params {
+    /// The paper's Appendix C table.
+    fn default() -> Self {
+        Params {
+            n: 120,
+            dt_s: 1e-3,
+            diffusion_um2_s: 200.0,
+            length_um: 125.0,
+            rho_g: 0.5,
+            eta_g: 1e-2,
+            eta_f: 2e-8,
+            beta: 1e-4,
+            youngs_modulus: 0.01,
+            pe: 6.0,
+            gamma: 1e-5,
+            c0: 1.0,
+            t0: 0.0,
+        }
+    }
+}
+
+fn bad(field: &'static str, value: f64, reason: &'static str) -> Error {
+    Error::InvalidParameter {
+        field,
+        value: value.to_string(),
+        reason,
+    }
+}
+
+fn positive(field: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, "must be positive and finite"))
+    }
+}
+
+fn non_negative(field: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, v, "must be non-negative and finite"))
+    }
+}
+
+impl Params {
+    /// Parse TOML text (unknown keys are an error) and validate.
+    pub fn from_toml(text: &str) -> Result<Self> {
+        let p: Params = toml::from_str(text).map_err(|e| Error::Config(e.to_string()))?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Check every field; the first problem found is returned, naming the field.
+    pub fn validate(&self) -> Result<()> {
+        if self.n < crate::grid::MIN_NODES {
+            return Err(Error::InvalidParameter {
+                field: "n",
+                value: self.n.to_string(),
+                reason: "need at least 8 Chebyshev nodes",
+            });
+        }
+        if self.n > 1024 {
+            return Err(Error::InvalidParameter {
+                field: "n",
+                value: self.n.to_string(),
+                reason: "more than 1024 nodes is beyond what dense operators here support",
+            });
+        }
+        positive("dt_s", self.dt_s)?;
+        positive("diffusion_um2_s", self.diffusion_um2_s)?;
+        positive("length_um", self.length_um)?;
+        if !(self.rho_g.is_finite() && self.rho_g > 0.0 && self.rho_g < 1.0) {
+            return Err(bad("rho_g", self.rho_g, "must lie strictly between 0 and 1"));
+        }
+        positive("eta_g", self.eta_g)?;
+        positive("eta_f", self.eta_f)?;
+        positive("beta", self.beta)?;
+        positive("youngs_modulus", self.youngs_modulus)?;
+        non_negative("pe", self.pe)?;
+        non_negative("gamma", self.gamma)?;
+        positive("c0", self.c0)?;
+        if !self.t0.is_finite() {
+            return Err(bad("t0", self.t0, "must be finite"));
+        }
+        Ok(())
+    }
+
+    /// Fluid fraction `ρ_f = 1 - ρ_g`.
+    pub fn rho_f(&self) -> f64 {
+        1.0 - self.rho_g
+    }
+
+    /// Active-tension strength `ξ = Pe D_c β` (kg/(µm s²)).
+    pub fn xi(&self) -> f64 {
+        self.pe * self.diffusion_um2_s * self.beta
+    }
+
+    /// Effective viscosity `η_eff = ρ_f η_g + ρ_g η_f` (kg/(µm s)).
+    pub fn eta_eff(&self) -> f64 {
+        self.rho_f() * self.eta_g + self.rho_g * self.eta_f
+    }
+
+    /// Screening coefficient `b = β + ρ_f γ` (kg/(µm³ s), with γ's numbers as they stand).
+    pub fn screening(&self) -> f64 {
+        self.beta + self.rho_f() * self.gamma
+    }
+
+    /// Active tension `T(c) = T_0 - ξ c / (1 + c)` (kg/(µm s²)).
+    pub fn tension(&self, c: f64) -> f64 {
+        self.t0 - self.xi() * c / (1.0 + c)
+    }
+
+    /// `dT/dc = -ξ / (1 + c)²`.
+    pub fn tension_slope(&self, c: f64) -> f64 {
+        -self.xi() / ((1.0 + c) * (1.0 + c))
+    }
+
+    /// The whole parameter set as TOML (for provenance).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("Params always serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_paper_table_and_valid() {
+        let p = Params::default();
+        p.validate().unwrap();
+        assert_eq!(p.n, 120);
+        assert_eq!(p.xi(), 6.0 * 200.0 * 1e-4);
+        assert!((p.eta_eff() - 0.005).abs() < 1e-7);
+        assert_eq!(Params::from_toml("").unwrap(), p);
+        assert_eq!(Params::from_toml(&p.to_toml()).unwrap(), p);
+    }
+
+    #[test]
+    fn each_invalid_value_is_named() {
+        let cases: &[(&str, &str)] = &[
+            ("rho_g = 1.0", "rho_g"),
+            ("rho_g = 0.0", "rho_g"),
+            ("diffusion_um2_s = 0.0", "diffusion_um2_s"),
+            ("length_um = -3.0", "length_um"),
+            ("youngs_modulus = 0.0", "youngs_modulus"),
+            ("eta_g = -1.0", "eta_g"),
+            ("eta_f = 0.0", "eta_f"),
+            ("beta = -1e-4", "beta"),
+            ("gamma = -1e-5", "gamma"),
+            ("pe = -1.0", "pe"),
+            ("n = 3", "n"),
+            ("dt_s = 0.0", "dt_s"),
+            ("dt_s = nan", "dt_s"),
+            ("c0 = -0.5", "c0"),
+        ];
+        for (text, field) in cases {
+            let e = Params::from_toml(text).unwrap_err();
+            let msg = e.to_string();
+            assert!(msg.contains(field), "{text}: {msg}");
+        }
+    }
+
+    #[test]
+    fn unknown_keys_and_malformed_toml_are_rejected() {
+        let e = Params::from_toml("viscosity = 3.0").unwrap_err().to_string();
+        assert!(e.contains("viscosity"), "{e}");
+        assert!(Params::from_toml("pe = ").is_err());
+        assert!(Params::from_toml("pe = \"six\"").is_err());
+    }
+}

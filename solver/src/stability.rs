@@ -1,0 +1,319 @@
+//! Linear stability of the homogeneous steady state (HSS) `u = 0, c = c_0`.
+//!
+//! Linearising the reduced model around the HSS (`w = 0` there):
+//!
+//! ```text
+//!   δw   = Π (G E D2 δu + T'(c_0) G D1 δc),  Π = I - γ ρ_f G1 m^T / (1 + γ ρ_f <G1>)
+//!   δu_t = -ρ_f (I - 1 m^T) δw
+//!   δc_t = -c_0 D1 δw + D L_N δc
+//! ```
+//!
+//! with `m = q / L` (the mean). The spectrum of this `2N × 2N` Jacobian is
+//! computed with faer. Three exact zero modes come from symmetries (rigid
+//! shift `δu = 1`, uniform strain `δu = x`, total regulator `δc = 1`); they
+//! are projected out before the leading mode is chosen.
+//!
+//! Symmetry under `x -> L - x`: a mode is *symmetric* if its `c` pattern is
+//! even (`u` then odd, the boundary does not move) and *antisymmetric* if
+//! its `c` pattern is odd (it moves the droplet).
+
+use crate::error::{Error, Result};
+use crate::linalg::Dense;
+use crate::model::Model;
+use crate::params::Params;
+use faer::Par;
+use serde::Serialize;
+
+/// Symmetry class of a mode's `c` pattern under `x -> L - x`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Symmetry {
+    /// Even `c` (odd `u`): no boundary motion.
+    Symmetric,
+    /// Odd `c` (even `u`): the droplet moves.
+    Antisymmetric,
+}
+
+/// One eigenmode of the HSS Jacobian.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Mode {
+    /// Growth rate `Re λ` (1/s).
+    pub growth_rate_1_s: f64,
+    /// Angular frequency `|Im λ|` (rad/s).
+    pub angular_frequency_rad_s: f64,
+    /// Oscillation period `2π / |Im λ|` (s), infinite for a real eigenvalue.
+    pub period_s: f64,
+    /// Symmetry class.
+    pub symmetry: Symmetry,
+    /// Fraction of the mode's norm in its symmetry class (1 = pure).
+    pub purity: f64,
+}
+
+/// The Jacobian of the semi-discrete reduced model at the HSS, ordered `[u; c]`.
+pub fn jacobian(model: &Model) -> Dense {
+    let n = model.n();
+    let p = &model.params;
+    let (gu, gt, g1, den) = model.mechanics_operators();
+    let q = &model.grid.q_um;
+    let l = model.params.length_um;
+    let rf = p.rho_f();
+    let slope = p.tension_slope(p.c0);
+    // W = [W_u  W_c] (n × 2n): δw = W [δu; δc]
+    let mut wmat = Dense::zeros(n, 2 * n);
+    for i in 0..n {
+        for j in 0..n {
+            wmat[(i, j)] = gu[(i, j)];
+            wmat[(i, n + j)] = slope * gt[(i, j)];
+        }
+    }
+    // Π = I - γ ρf g1 m^T / den
+    if p.gamma != 0.0 {
+        let f = p.gamma * rf / den;
+        let mw: Vec<f64> = (0..2 * n)
+            .map(|j| (0..n).map(|k| q[k] / l * wmat[(k, j)]).sum())
+            .collect();
+        for i in 0..n {
+            for j in 0..2 * n {
+                wmat[(i, j)] -= f * g1[i] * mw[j];
+            }
+        }
+    }
+    let mw: Vec<f64> = (0..2 * n)
+        .map(|j| (0..n).map(|k| q[k] / l * wmat[(k, j)]).sum())
+        .collect();
+    let dw = model.grid.d1.matmul(&wmat);
+    let dl = model.diffusion_operator();
+    let mut jac = Dense::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        for j in 0..2 * n {
+            jac[(i, j)] = -rf * (wmat[(i, j)] - mw[j]);
+            jac[(n + i, j)] = -p.c0 * dw[(i, j)];
+        }
+        for j in 0..n {
+            jac[(n + i, n + j)] += dl[(i, j)];
+        }
+    }
+    jac
+}
+
+/// All non-trivial modes of the HSS, sorted by decreasing growth rate
+/// (complex-conjugate pairs reported once, with `Im λ >= 0`).
+pub fn modes(model: &Model) -> Result<Vec<Mode>> {
+    let n = model.n();
+    let jac = jacobian(model);
+    faer::set_global_parallelism(Par::Seq);
+    let eig = jac
+        .to_faer()
+        .eigen()
+        .map_err(|e| Error::LinearAlgebra(format!("eigen-decomposition failed: {e:?}")))?;
+    let vals = eig.S();
+    let vecs = eig.U();
+    let x = &model.grid.x_um;
+    let l = model.params.length_um;
+    // Orthonormal basis of the trivial null space: [1;0], [x - L/2;0], [0;1].
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    for k in 0..3 {
+        let mut v = vec![0.0; 2 * n];
+        for j in 0..n {
+            match k {
+                0 => v[j] = 1.0,
+                1 => v[j] = x[j] - 0.5 * l,
+                _ => v[n + j] = 1.0,
+            }
+        }
+        for b in &basis {
+            let d: f64 = v.iter().zip(b).map(|(a, c)| a * c).sum();
+            v.iter_mut().zip(b).for_each(|(a, c)| *a -= d * c);
+        }
+        let nv = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        v.iter_mut().for_each(|a| *a /= nv);
+        basis.push(v);
+    }
+    let mut out = Vec::new();
+    for k in 0..2 * n {
+        let lam = vals[k];
+        if lam.im < 0.0 {
+            continue;
+        }
+        let re: Vec<f64> = (0..2 * n).map(|i| vecs[(i, k)].re).collect();
+        let im: Vec<f64> = (0..2 * n).map(|i| vecs[(i, k)].im).collect();
+        let norm2: f64 = re.iter().chain(&im).map(|a| a * a).sum();
+        // Distance from the trivial null space.
+        let mut residual = norm2;
+        for b in &basis {
+            let dr: f64 = re.iter().zip(b).map(|(a, c)| a * c).sum();
+            let di: f64 = im.iter().zip(b).map(|(a, c)| a * c).sum();
+            residual -= dr * dr + di * di;
+        }
+        if residual < 1e-12 * norm2 {
+            continue;
+        }
+        // Symmetry of the c pattern: c_j vs c_{N-1-j}.
+        let (mut even, mut odd) = (0.0, 0.0);
+        for j in 0..n {
+            let jm = n - 1 - j;
+            for v in [&re, &im] {
+                let (a, b) = (v[n + j], v[n + jm]);
+                even += (a + b) * (a + b);
+                odd += (a - b) * (a - b);
+            }
+        }
+        let (symmetry, purity) = if even >= odd {
+            (Symmetry::Symmetric, even / (even + odd))
+        } else {
+            (Symmetry::Antisymmetric, odd / (even + odd))
+        };
+        let w = lam.im.abs();
+        out.push(Mode {
+            growth_rate_1_s: lam.re,
+            angular_frequency_rad_s: w,
+            period_s: if w > 0.0 {
+                2.0 * std::f64::consts::PI / w
+            } else {
+                f64::INFINITY
+            },
+            symmetry,
+            purity,
+        });
+    }
+    out.sort_by(|a, b| b.growth_rate_1_s.total_cmp(&a.growth_rate_1_s));
+    Ok(out)
+}
+
+/// The leading mode of each symmetry class.
+pub fn leading(modes: &[Mode], symmetry: Symmetry) -> Option<&Mode> {
+    modes.iter().find(|m| m.symmetry == symmetry)
+}
+
+/// The critical Péclet number of one symmetry class.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Critical {
+    /// Symmetry class.
+    pub symmetry: Symmetry,
+    /// Critical Péclet number (`None` if the class is stable over the whole bracket).
+    pub pe_cr: Option<f64>,
+    /// Onset period `2π / |Im λ|` at `Pe_cr` (s).
+    pub onset_period_s: Option<f64>,
+}
+
+/// `Pe_cr` for `symmetry`: the smallest `Pe` in `[pe_lo, pe_hi]` where the
+/// leading mode of that class has zero growth rate, by a scan in steps of
+/// `scan_step` followed by bisection to `tol`.
+pub fn critical_pe(
+    base: &Params,
+    symmetry: Symmetry,
+    pe_lo: f64,
+    pe_hi: f64,
+    scan_step: f64,
+    tol: f64,
+) -> Result<Critical> {
+    let growth = |pe: f64| -> Result<(f64, f64)> {
+        let mut p = base.clone();
+        p.pe = pe;
+        let model = Model::new(p)?;
+        let ms = modes(&model)?;
+        Ok(leading(&ms, symmetry)
+            .map(|m| (m.growth_rate_1_s, m.period_s))
+            .unwrap_or((f64::NEG_INFINITY, f64::INFINITY)))
+    };
+    let mut a = pe_lo;
+    let (ga, _) = growth(a)?;
+    if ga > 0.0 {
+        return Err(Error::Invalid(format!(
+            "the HSS is already unstable ({symmetry:?}) at the lower bracket Pe = {pe_lo}"
+        )));
+    }
+    let mut b = a;
+    let mut found = false;
+    while b < pe_hi {
+        let next = (b + scan_step).min(pe_hi);
+        if growth(next)?.0 > 0.0 {
+            a = b;
+            b = next;
+            found = true;
+            break;
+        }
+        b = next;
+    }
+    if !found {
+        return Ok(Critical {
+            symmetry,
+            pe_cr: None,
+            onset_period_s: None,
+        });
+    }
+    while b - a > tol {
+        let m = 0.5 * (a + b);
+        if growth(m)?.0 > 0.0 {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    let pe = 0.5 * (a + b);
+    let (_, period) = growth(pe)?;
+    Ok(Critical {
+        symmetry,
+        pe_cr: Some(pe),
+        onset_period_s: Some(period),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{State, Workspace};
+
+    #[test]
+    fn jacobian_matches_finite_differences_of_the_rhs() {
+        let mut p = Params::default();
+        p.n = 24;
+        let model = Model::new(p).unwrap();
+        let n = model.n();
+        let jac = jacobian(&model);
+        let base = State::homogeneous(&model);
+        let mut ws = Workspace::new(n);
+        let eps = 1e-6;
+        for col in [0usize, 3, 11, n + 2, n + 7, 2 * n - 1] {
+            let eval = |sign: f64, ws: &mut Workspace| {
+                let mut s = base.clone();
+                if col < n {
+                    s.u_um[col] += sign * eps;
+                } else {
+                    s.c[col - n] += sign * eps;
+                }
+                let (mut du, mut dc) = (vec![0.0; n], vec![0.0; n]);
+                model.rhs(&s.u_um, &s.c, &mut du, &mut dc, ws).unwrap();
+                [du, dc].concat()
+            };
+            let (fp, fm) = (eval(1.0, &mut ws), eval(-1.0, &mut ws));
+            let scale = (0..2 * n).map(|i| jac[(i, col)].abs()).fold(1e-30, f64::max);
+            for i in 0..2 * n {
+                let fd = (fp[i] - fm[i]) / (2.0 * eps);
+                assert!(
+                    (fd - jac[(i, col)]).abs() < 1e-5 * scale,
+                    "({i},{col}): fd {fd} vs {}",
+                    jac[(i, col)]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn diffusion_operator_spectrum_is_neumann() {
+        // D L_N alone: eigenvalues ≈ -D (kπ/L)², exactly one zero (the constant).
+        let mut p = Params::default();
+        p.n = 48;
+        let model = Model::new(p.clone()).unwrap();
+        let ev = model.diffusion_operator().to_faer().eigenvalues().unwrap();
+        let mut re: Vec<f64> = ev.iter().map(|z| z.re).collect();
+        re.sort_by(|a, b| b.total_cmp(a));
+        assert!(ev.iter().all(|z| z.re < 1e-8), "unstable diffusion mode");
+        assert!(re[0].abs() < 1e-8, "constant mode {}", re[0]);
+        for k in 1..6 {
+            let exact = -p.diffusion_um2_s * (k as f64 * std::f64::consts::PI / p.length_um).powi(2);
+            assert!((re[k] - exact).abs() < 1e-8 * exact.abs(), "k={k}: {} vs {exact}", re[k]);
+        }
+        assert!(re[1] < -1e-3, "a second neutral mode exists");
+    }
+}
