@@ -1,8 +1,8 @@
 //! Diagnostics of a trajectory: periods from interpolated crossings,
 //! amplitudes, extrema, and the scalar observables recorded each sample.
 
-use crate::model::{Model, State};
 use crate::error::Result;
+use crate::model::{Model, State};
 
 /// Scalar observables of one state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,7 +127,10 @@ mod tests {
     #[test]
     fn period_and_amplitude_of_a_sine() {
         let t: Vec<f64> = (0..10_000).map(|k| k as f64 * 0.1).collect();
-        let y: Vec<f64> = t.iter().map(|&s| 3.0 * (2.0 * std::f64::consts::PI * s / 98.0).sin() + 1.0).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&s| 3.0 * (2.0 * std::f64::consts::PI * s / 98.0).sin() + 1.0)
+            .collect();
         let p = period(&t, &y, 0.0, 1000.0).unwrap();
         assert!((p - 98.0).abs() < 1e-3, "{p}");
         let a = amplitude(&t, &y, 0.0, 1000.0).unwrap();

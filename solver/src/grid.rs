@@ -269,7 +269,11 @@ mod tests {
         // p = (x/L-ish) monomial on the reference variable, with derivatives.
         let d = deg as f64;
         let p = x.powi(deg as i32);
-        let dp = if deg >= 1 { d * x.powi(deg as i32 - 1) } else { 0.0 };
+        let dp = if deg >= 1 {
+            d * x.powi(deg as i32 - 1)
+        } else {
+            0.0
+        };
         let ddp = if deg >= 2 {
             d * (d - 1.0) * x.powi(deg as i32 - 2)
         } else {

@@ -89,7 +89,8 @@ impl Perturbation {
             let sym = self.symmetric_amplitude * (2.0 * PI * x[j] / l).cos();
             let mut anti = 0.0;
             for (k, rk) in self.coefficients().iter().enumerate() {
-                anti += self.antisymmetric_amplitude * rk * ((2 * k + 1) as f64 * PI * x[j] / l).cos();
+                anti +=
+                    self.antisymmetric_amplitude * rk * ((2 * k + 1) as f64 * PI * x[j] / l).cos();
             }
             if j == jm {
                 s.c[j] += sym; // the centre node (odd N): antisymmetric part is 0

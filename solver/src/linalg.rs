@@ -136,6 +136,24 @@ impl Dense {
         out
     }
 
+    /// Rank-one correction `A += 1 (t - q^T A) / (q^T 1)` so that the
+    /// weighted column sums `q^T A` equal `target` to round-off of this
+    /// computation (not to `eps · cond`). Used to make discrete conservation
+    /// hold as tightly as floating point allows: the exact operators satisfy
+    /// it, the computed ones only up to their construction error.
+    pub fn correct_weighted_column_sums(&mut self, q: &[f64], target: &[f64]) {
+        assert_eq!(q.len(), self.rows);
+        assert_eq!(target.len(), self.cols);
+        let total: f64 = q.iter().sum();
+        for j in 0..self.cols {
+            let s: f64 = (0..self.rows).map(|i| q[i] * self[(i, j)]).sum();
+            let d = (target[j] - s) / total;
+            for i in 0..self.rows {
+                self[(i, j)] += d;
+            }
+        }
+    }
+
     /// Copy into a faer matrix.
     pub fn to_faer(&self) -> Mat<f64> {
         Mat::from_fn(self.rows, self.cols, |i, j| self[(i, j)])
@@ -228,7 +246,8 @@ mod tests {
         let mut a = Dense::zeros(n, n);
         for i in 0..n {
             for j in 0..n {
-                a[(i, j)] = 1.0 / (1.0 + i as f64 + 2.0 * j as f64) + if i == j { 2.0 } else { 0.0 };
+                a[(i, j)] =
+                    1.0 / (1.0 + i as f64 + 2.0 * j as f64) + if i == j { 2.0 } else { 0.0 };
             }
         }
         let inv = a.inverse().unwrap();

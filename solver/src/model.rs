@@ -117,8 +117,12 @@ pub struct Model {
     g_one: Vec<f64>,
     /// `1 + γ ρ_f <G 1>`.
     flux_denominator: f64,
-    /// `D L_N`: diffusion with the conservative no-flux penalty (1/s).
+    /// `D L_N`: diffusion with the conservative no-flux penalty (1/s),
+    /// with `q^T D L_N = 0` enforced to round-off.
     diffusion: Dense,
+    /// `-D1` for the advective flux, with `q^T D1 = e_{N-1} - e_0` enforced
+    /// to round-off (1/µm).
+    advection: Dense,
     /// Bordered integration operator for the pressure: inverse of
     /// `[e_0^T; D1 rows 1..N-1]`.
     pressure_integrator: Dense,
@@ -182,6 +186,13 @@ impl Model {
             diffusion[(n - 1, j)] -= grid.d1[(n - 1, j)] / qn;
         }
         diffusion.scale(params.diffusion_um2_s);
+        diffusion.correct_weighted_column_sums(&grid.q_um, &vec![0.0; n]);
+        let mut advection = grid.d1.clone();
+        advection.scale(-1.0);
+        let mut target = vec![0.0; n];
+        target[0] = 1.0;
+        target[n - 1] = -1.0;
+        advection.correct_weighted_column_sums(&grid.q_um, &target);
 
         let mut bordered = grid.d1.clone();
         bordered.row_mut(0).iter_mut().for_each(|v| *v = 0.0);
@@ -196,6 +207,7 @@ impl Model {
             g_one,
             flux_denominator,
             diffusion,
+            advection,
             pressure_integrator,
         })
     }
@@ -260,8 +272,7 @@ impl Model {
         for ((x, &wi), &ci) in ws.wc.iter_mut().zip(&ws.w).zip(c) {
             *x = wi * ci;
         }
-        self.grid.d1.apply_into(&ws.wc, dc);
-        dc.iter_mut().for_each(|v| *v = -*v);
+        self.advection.apply_into(&ws.wc, dc);
         Ok(())
     }
 
@@ -313,8 +324,8 @@ impl Model {
         let ddv = d1.apply(&dv);
         let du = d1.apply(&state.u_um);
         let dgel = d1.apply(&gel);
-        let p0 = rg * (p.youngs_modulus * du[0] + p.eta_g * dgel[0] + tension[0])
-            + rf * p.eta_f * dv[0];
+        let p0 =
+            rg * (p.youngs_modulus * du[0] + p.eta_g * dgel[0] + tension[0]) + rf * p.eta_f * dv[0];
         let mut rhs: Vec<f64> = (0..n)
             .map(|i| p.eta_f * ddv[i] - rg * p.beta * w[i])
             .collect();
@@ -403,13 +414,25 @@ mod tests {
         assert_eq!(m.w_um_s[0], 0.0);
         assert_eq!(m.w_um_s[n - 1], 0.0);
         // no net motion: ∫ U dx = 0
-        let scale = m.gel_velocity_um_s.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        let scale = m
+            .gel_velocity_um_s
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, f64::max);
         assert!(g.integrate(&m.gel_velocity_um_s).abs() < 1e-12 * scale * g.length_um);
         // stress-free ends
         let stress = model.total_stress(&s, &m);
-        let smax = stress.iter().map(|v| v.abs()).fold(0.0, f64::max).max(p.xi());
+        let smax = stress
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, f64::max)
+            .max(p.xi());
         assert!(stress[0].abs() < 1e-10 * smax, "S(0) = {}", stress[0]);
-        assert!(stress[n - 1].abs() < 1e-8 * smax, "S(L) = {}", stress[n - 1]);
+        assert!(
+            stress[n - 1].abs() < 1e-8 * smax,
+            "S(L) = {}",
+            stress[n - 1]
+        );
         // (a) and (b) at interior nodes
         let d1 = &g.d1;
         let d2 = &g.d2;

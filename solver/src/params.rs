@@ -114,7 +114,11 @@ impl Params {
         positive("diffusion_um2_s", self.diffusion_um2_s)?;
         positive("length_um", self.length_um)?;
         if !(self.rho_g.is_finite() && self.rho_g > 0.0 && self.rho_g < 1.0) {
-            return Err(bad("rho_g", self.rho_g, "must lie strictly between 0 and 1"));
+            return Err(bad(
+                "rho_g",
+                self.rho_g,
+                "must lie strictly between 0 and 1",
+            ));
         }
         positive("eta_g", self.eta_g)?;
         positive("eta_f", self.eta_f)?;
@@ -207,7 +211,9 @@ mod tests {
 
     #[test]
     fn unknown_keys_and_malformed_toml_are_rejected() {
-        let e = Params::from_toml("viscosity = 3.0").unwrap_err().to_string();
+        let e = Params::from_toml("viscosity = 3.0")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("viscosity"), "{e}");
         assert!(Params::from_toml("pe = ").is_err());
         assert!(Params::from_toml("pe = \"six\"").is_err());

@@ -287,7 +287,9 @@ mod tests {
                 [du, dc].concat()
             };
             let (fp, fm) = (eval(1.0, &mut ws), eval(-1.0, &mut ws));
-            let scale = (0..2 * n).map(|i| jac[(i, col)].abs()).fold(1e-30, f64::max);
+            let scale = (0..2 * n)
+                .map(|i| jac[(i, col)].abs())
+                .fold(1e-30, f64::max);
             for i in 0..2 * n {
                 let fd = (fp[i] - fm[i]) / (2.0 * eps);
                 assert!(
@@ -311,8 +313,13 @@ mod tests {
         assert!(ev.iter().all(|z| z.re < 1e-8), "unstable diffusion mode");
         assert!(re[0].abs() < 1e-8, "constant mode {}", re[0]);
         for k in 1..6 {
-            let exact = -p.diffusion_um2_s * (k as f64 * std::f64::consts::PI / p.length_um).powi(2);
-            assert!((re[k] - exact).abs() < 1e-8 * exact.abs(), "k={k}: {} vs {exact}", re[k]);
+            let exact =
+                -p.diffusion_um2_s * (k as f64 * std::f64::consts::PI / p.length_um).powi(2);
+            assert!(
+                (re[k] - exact).abs() < 1e-8 * exact.abs(),
+                "k={k}: {} vs {exact}",
+                re[k]
+            );
         }
         assert!(re[1] < -1e-3, "a second neutral mode exists");
     }

@@ -70,7 +70,11 @@ impl ImexRk {
         for i in 0..n {
             m[(i, i)] += 1.0;
         }
-        self.inverses.push((h, a, m.inverse()?));
+        let mut inv = m.inverse()?;
+        // q^T M = q^T holds exactly for the exact inverse (q^T D L_N = 0);
+        // restore it to round-off after the inversion.
+        inv.correct_weighted_column_sums(&model.grid.q_um, &model.grid.q_um);
+        self.inverses.push((h, a, inv));
         Ok(self.inverses.len() - 1)
     }
 
@@ -117,7 +121,9 @@ impl ImexRk {
                 let idx = self.inverse_index(model, h, aii)?;
                 let c0 = model.params.c0;
                 self.rhs_c.iter_mut().for_each(|v| *v -= c0);
-                self.inverses[idx].2.apply_into(&self.rhs_c, &mut self.stage_c);
+                self.inverses[idx]
+                    .2
+                    .apply_into(&self.rhs_c, &mut self.stage_c);
                 self.stage_c.iter_mut().for_each(|v| *v += c0);
             } else {
                 self.stage_c.copy_from_slice(&self.rhs_c);

@@ -72,15 +72,21 @@ impl ImexTableau {
             || self.be.len() != s
             || self.bi.len() != s
         {
-            return Err(fail("coefficient arrays do not match the stage count".into()));
+            return Err(fail(
+                "coefficient arrays do not match the stage count".into(),
+            ));
         }
         for i in 0..s {
             for j in i..s {
                 if self.aej(i, j) != 0.0 {
-                    return Err(fail(format!("explicit part not strictly lower triangular at ({i},{j})")));
+                    return Err(fail(format!(
+                        "explicit part not strictly lower triangular at ({i},{j})"
+                    )));
                 }
                 if j > i && self.aij(i, j) != 0.0 {
-                    return Err(fail(format!("implicit part not lower triangular at ({i},{j})")));
+                    return Err(fail(format!(
+                        "implicit part not lower triangular at ({i},{j})"
+                    )));
                 }
             }
             let se: f64 = (0..s).map(|j| self.aej(i, j)).sum();
