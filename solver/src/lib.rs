@@ -20,6 +20,8 @@ pub mod initial;
 pub mod linalg;
 pub mod model;
 pub mod params;
+pub mod record;
+pub mod scene;
 pub mod scheme;
 pub mod stability;
 
@@ -27,3 +29,4 @@ pub use error::{Error, Result};
 pub use grid::Grid;
 pub use model::{Mechanics, Model, State};
 pub use params::Params;
+pub use scene::Scene;

@@ -1,0 +1,109 @@
+//! Recording a run: the scalar observables at every sample and, when the
+//! scene asks for them, field snapshots interpolated to a uniform grid of
+//! `x` in the body frame. Only what the scene asks for is kept.
+
+use crate::diagnostics::Observables;
+use crate::driver::{run, RunConfig, RunStats};
+use crate::error::Result;
+use crate::linalg::Dense;
+use crate::model::{Model, State};
+use crate::scene::Scene;
+
+/// Fields of one snapshot on the uniform grid `Record::field_x_um`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldSnapshot {
+    /// Time (s).
+    pub t_s: f64,
+    /// Regulator `c` (dimensionless).
+    pub c: Vec<f64>,
+    /// Displacement `u` (µm).
+    pub u_um: Vec<f64>,
+    /// Gel velocity `U` (µm/s).
+    pub gel_velocity_um_s: Vec<f64>,
+    /// Advection velocity `w = v - U` (µm/s).
+    pub w_um_s: Vec<f64>,
+    /// Active tension gradient `∂_x T(c)` (kg/(µm² s²)).
+    pub tension_gradient: Vec<f64>,
+}
+
+/// Everything a run recorded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// Observables at every sample.
+    pub series: Vec<Observables>,
+    /// Body-frame positions of the field points (µm).
+    pub field_x_um: Vec<f64>,
+    /// Field snapshots.
+    pub fields: Vec<FieldSnapshot>,
+    /// Work done.
+    pub stats: RunStats,
+    /// The final state (a checkpoint to continue from).
+    pub final_state: State,
+}
+
+/// Run `scene` from its initial state and record what it asks for.
+pub fn simulate(scene: &Scene) -> Result<Record> {
+    let model = Model::new(scene.params.clone())?;
+    let state = scene.initial.state(&model);
+    simulate_from(scene, &model, state)
+}
+
+/// Run `scene`'s time stepping from a given state (e.g. a checkpoint).
+pub fn simulate_from(scene: &Scene, model: &Model, mut state: State) -> Result<Record> {
+    let rec = &scene.record;
+    let npts = rec.field_points;
+    let l = model.params.length_um;
+    let field_x_um: Vec<f64> = (0..npts)
+        .map(|i| l * i as f64 / (npts.max(2) - 1) as f64)
+        .collect();
+    let interp = if npts > 0 {
+        Some(model.grid.interpolation_matrix(&field_x_um))
+    } else {
+        None
+    };
+    let every = if npts > 0 {
+        (rec.field_sample_s / scene.run.sample_s).round() as u64
+    } else {
+        0
+    };
+    let mut series = Vec::new();
+    let mut fields = Vec::new();
+    let mut k = 0u64;
+    let cfg = RunConfig {
+        scheme: scene.run.scheme.clone(),
+        dt_s: scene.run.dt_s,
+        t_end_s: scene.run.t_end_s,
+        sample_s: scene.run.sample_s,
+    };
+    let stats = run(model, &mut state, &cfg, |m, s| {
+        series.push(Observables::of(m, s)?);
+        if let Some(ip) = &interp {
+            if k % every == 0 && s.t_s >= rec.field_from_s - 1e-9 {
+                fields.push(snapshot(m, s, ip)?);
+            }
+        }
+        k += 1;
+        Ok(())
+    })?;
+    Ok(Record {
+        series,
+        field_x_um,
+        fields,
+        stats,
+        final_state: state,
+    })
+}
+
+fn snapshot(model: &Model, s: &State, ip: &Dense) -> Result<FieldSnapshot> {
+    let mech = model.mechanics(s)?;
+    let tension: Vec<f64> = s.c.iter().map(|&c| model.params.tension(c)).collect();
+    let dt = model.grid.d1.apply(&tension);
+    Ok(FieldSnapshot {
+        t_s: s.t_s,
+        c: ip.apply(&s.c),
+        u_um: ip.apply(&s.u_um),
+        gel_velocity_um_s: ip.apply(&mech.gel_velocity_um_s),
+        w_um_s: ip.apply(&mech.w_um_s),
+        tension_gradient: ip.apply(&dt),
+    })
+}

@@ -1,0 +1,191 @@
+//! A scene: everything that defines one run — parameters, initial state,
+//! scheme and step, time span and what to record — as one TOML document.
+//! Unknown keys are rejected at every level; every value is validated.
+//!
+//! ```toml
+//! [params]            # solver::Params; omitted keys take the paper's values
+//! pe = 6.0
+//! [initial]           # solver::initial::Perturbation
+//! symmetric_amplitude = 1e-3
+//! [run]
+//! scheme = "ars443"
+//! dt_s = 0.05
+//! t_end_s = 4000.0
+//! sample_s = 0.5
+//! [record]
+//! field_points = 64
+//! field_sample_s = 5.0
+//! ```
+
+use crate::error::{Error, Result};
+use crate::initial::Perturbation;
+use crate::params::Params;
+use crate::scheme;
+use serde::{Deserialize, Serialize};
+
+/// Time stepping of a scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Scheme name from the registry (`solver::scheme::names()`).
+    #[serde(default = "default_scheme")]
+    pub scheme: String,
+    /// Time step (s); reduced if needed so that it divides `sample_s`.
+    pub dt_s: f64,
+    /// End time (s).
+    pub t_end_s: f64,
+    /// Interval of the scalar time series (s).
+    pub sample_s: f64,
+}
+
+fn default_scheme() -> String {
+    scheme::DEFAULT_SCHEME.to_string()
+}
+
+/// Which fields to record, and how densely.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct RecordSpec {
+    /// Number of uniformly spaced points on `[0, L]` at which fields are
+    /// interpolated (0: no fields).
+    pub field_points: usize,
+    /// Interval between field snapshots (s); a multiple of `run.sample_s`.
+    pub field_sample_s: f64,
+    /// Record fields only from this time on (s).
+    pub field_from_s: f64,
+}
+
+/// One complete, validated run description.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Model parameters.
+    #[serde(default)]
+    pub params: Params,
+    /// Initial perturbation of the HSS.
+    #[serde(default)]
+    pub initial: Perturbation,
+    /// Time stepping.
+    pub run: RunSpec,
+    /// Field recording.
+    #[serde(default)]
+    pub record: RecordSpec,
+}
+
+impl Scene {
+    /// Parse and validate a scene from TOML text.
+    pub fn from_toml(text: &str) -> Result<Self> {
+        let s: Scene = toml::from_str(text).map_err(|e| Error::Config(e.to_string()))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The scene as canonical TOML (used for hashing and provenance).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("Scene always serialises")
+    }
+
+    /// Check every value, naming the first that is wrong.
+    pub fn validate(&self) -> Result<()> {
+        self.params.validate()?;
+        let r = &self.run;
+        if !scheme::registry().iter().any(|s| s.name == r.scheme) {
+            return Err(Error::UnknownScheme(r.scheme.clone(), scheme::names()));
+        }
+        let pos = |field: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::InvalidParameter {
+                    field,
+                    value: v.to_string(),
+                    reason: "must be positive and finite",
+                })
+            }
+        };
+        pos("run.dt_s", r.dt_s)?;
+        pos("run.t_end_s", r.t_end_s)?;
+        pos("run.sample_s", r.sample_s)?;
+        if r.dt_s > r.sample_s * (1.0 + 1e-12) {
+            return Err(Error::InvalidParameter {
+                field: "run.dt_s",
+                value: r.dt_s.to_string(),
+                reason: "must not exceed run.sample_s",
+            });
+        }
+        let i = &self.initial;
+        for (field, v) in [
+            ("initial.symmetric_amplitude", i.symmetric_amplitude),
+            ("initial.antisymmetric_amplitude", i.antisymmetric_amplitude),
+        ] {
+            if !v.is_finite() || v.abs() >= 0.5 * self.params.c0 {
+                return Err(Error::InvalidParameter {
+                    field,
+                    value: v.to_string(),
+                    reason: "must be finite and well below c0 (a weak perturbation)",
+                });
+            }
+        }
+        let rec = &self.record;
+        if rec.field_points > 0 {
+            if rec.field_points < 2 {
+                return Err(Error::InvalidParameter {
+                    field: "record.field_points",
+                    value: rec.field_points.to_string(),
+                    reason: "need 0 (no fields) or at least 2 points",
+                });
+            }
+            pos("record.field_sample_s", rec.field_sample_s)?;
+            let ratio = rec.field_sample_s / r.sample_s;
+            if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
+                return Err(Error::InvalidParameter {
+                    field: "record.field_sample_s",
+                    value: rec.field_sample_s.to_string(),
+                    reason: "must be a whole multiple of run.sample_s",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OK: &str = "[run]\ndt_s = 0.05\nt_end_s = 10.0\nsample_s = 0.5\n";
+
+    #[test]
+    fn round_trip_and_defaults() {
+        let s = Scene::from_toml(OK).unwrap();
+        assert_eq!(s.params, Params::default());
+        assert_eq!(s.run.scheme, "ars443");
+        assert_eq!(Scene::from_toml(&s.to_toml()).unwrap(), s);
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        for (extra, key) in [
+            ("[params]\neta_g = -1.0\n", "eta_g"),
+            ("[initial]\nnoise = 1.0\n", "noise"),
+            (
+                "[record]\nfield_points = 1\nfield_sample_s = 1.0\n",
+                "field_points",
+            ),
+            ("[bogus]\nx = 1\n", "bogus"),
+        ] {
+            let e = Scene::from_toml(&format!("{OK}{extra}"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key), "{e}");
+        }
+        let e = Scene::from_toml(&OK.replace("0.05", "-1.0"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("dt_s"), "{e}");
+        let e = Scene::from_toml(&format!("{OK}").replace("[run]\n", "[run]\nscheme = \"rk99\"\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("rk99"), "{e}");
+    }
+}
