@@ -126,7 +126,7 @@ pub fn clenshaw_curtis_weights(npts: usize) -> Vec<f64> {
     let n = npts - 1;
     let mut q = vec![0.0; npts];
     let nf = n as f64;
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         q[0] = 1.0 / (nf * nf - 1.0);
     } else {
         q[0] = 1.0 / (nf * nf);
@@ -135,7 +135,7 @@ pub fn clenshaw_curtis_weights(npts: usize) -> Vec<f64> {
     for (j, qj) in q.iter_mut().enumerate().take(n).skip(1) {
         let th = theta(j, n);
         let mut v = 1.0;
-        if n % 2 == 0 {
+        if n.is_multiple_of(2) {
             v -= (nf * th).cos() / (nf * nf - 1.0);
             for k in 1..n / 2 {
                 v -= 2.0 * (2.0 * k as f64 * th).cos() / (4.0 * (k * k) as f64 - 1.0);

@@ -234,7 +234,7 @@ impl Model {
         let p = &self.params;
         let (xi, t0) = (p.xi(), p.t0);
         for (t, &cj) in tension.iter_mut().zip(c) {
-            if !(cj > -1.0) {
+            if cj.is_nan() || cj <= -1.0 {
                 return Err(Error::BlowUp {
                     t_s: f64::NAN,
                     cause: format!("c = {cj} <= -1 (or NaN), where T(c) is singular"),

@@ -78,7 +78,7 @@ pub fn simulate_from(scene: &Scene, model: &Model, mut state: State) -> Result<R
     let stats = run(model, &mut state, &cfg, |m, s| {
         series.push(Observables::of(m, s)?);
         if let Some(ip) = &interp {
-            if k % every == 0 && s.t_s >= rec.field_from_s - 1e-9 {
+            if k.is_multiple_of(every) && s.t_s >= rec.field_from_s - 1e-9 {
                 fields.push(snapshot(m, s, ip)?);
             }
         }

@@ -25,10 +25,9 @@ use serde::{Deserialize, Serialize};
 
 /// Time stepping of a scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct RunSpec {
     /// Scheme name from the registry (`solver::scheme::names()`).
-    #[serde(default = "default_scheme")]
     pub scheme: String,
     /// Time step (s); reduced if needed so that it divides `sample_s`.
     pub dt_s: f64,
@@ -40,6 +39,18 @@ pub struct RunSpec {
 
 fn default_scheme() -> String {
     scheme::DEFAULT_SCHEME.to_string()
+}
+
+impl Default for RunSpec {
+    /// The default scheme, `dt = 0.05 s`, 1000 s, sampled every 0.5 s.
+    fn default() -> Self {
+        RunSpec {
+            scheme: default_scheme(),
+            dt_s: 0.05,
+            t_end_s: 1000.0,
+            sample_s: 0.5,
+        }
+    }
 }
 
 /// Which fields to record, and how densely.
@@ -66,6 +77,7 @@ pub struct Scene {
     #[serde(default)]
     pub initial: Perturbation,
     /// Time stepping.
+    #[serde(default)]
     pub run: RunSpec,
     /// Field recording.
     #[serde(default)]
@@ -183,9 +195,12 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("dt_s"), "{e}");
-        let e = Scene::from_toml(&format!("{OK}").replace("[run]\n", "[run]\nscheme = \"rk99\"\n"))
-            .unwrap_err()
-            .to_string();
+        let e = Scene::from_toml(
+            &OK.to_string()
+                .replace("[run]\n", "[run]\nscheme = \"rk99\"\n"),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("rk99"), "{e}");
     }
 }

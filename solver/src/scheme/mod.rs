@@ -77,7 +77,7 @@ pub enum Stepper {
     /// The paper's scheme.
     Paper(paper::PaperScheme),
     /// An IMEX Runge–Kutta scheme.
-    ImexRk(imex_rk::ImexRk),
+    ImexRk(Box<imex_rk::ImexRk>),
 }
 
 impl Stepper {
@@ -97,7 +97,7 @@ impl Stepper {
             Some(t) => {
                 let mut s = imex_rk::ImexRk::new(model, t?);
                 s.prepare(model, dt)?;
-                Ok(Stepper::ImexRk(s))
+                Ok(Stepper::ImexRk(Box::new(s)))
             }
             None => Err(Error::UnknownScheme(name.to_string(), names())),
         }

@@ -1,0 +1,293 @@
+//! The `porodrop` command line: `simulate`, `stability`, `figure`, `figures`.
+//!
+//! Bad input gives one line `porodrop: error: …` naming what is wrong and
+//! exit code 2; a run that blows up gives exit code 1 with the time and
+//! cause. Nothing is written unless the run succeeded, and files are written
+//! atomically.
+
+use crate::figs::common::{fields_frame, provenance, timeseries_frame, FigError};
+use crate::io::write_parquet_atomic;
+use clap::{Parser, Subcommand};
+use solver::diagnostics::{amplitude, max_abs, period};
+use solver::record::simulate;
+use solver::stability::{critical_pe, leading, modes, Symmetry};
+use solver::{Model, Scene};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// porodrop: the active poroelastic droplet of Kulawiak et al. (2018).
+#[derive(Parser, Debug)]
+#[command(name = "porodrop", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one simulation and write its time series as Parquet.
+    Simulate(SimulateArgs),
+    /// Linear stability of the homogeneous steady state.
+    Stability(StabilityArgs),
+    /// Build one figure target (e.g. `fig1`).
+    Figure {
+        /// Target id.
+        id: String,
+        /// Re-run even if cached.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Build every figure target.
+    Figures {
+        /// Re-run even if cached.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+#[derive(clap::Args, Debug)]
+struct SimulateArgs {
+    /// Scene TOML ([params], [initial], [run], [record]); flags override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Péclet number.
+    #[arg(long)]
+    pe: Option<f64>,
+    /// Substrate friction γ (kg/s).
+    #[arg(long)]
+    gamma: Option<f64>,
+    /// Number of Chebyshev nodes.
+    #[arg(long)]
+    n: Option<usize>,
+    /// End time (s).
+    #[arg(long = "t-end")]
+    t_end: Option<f64>,
+    /// Scheme name.
+    #[arg(long)]
+    scheme: Option<String>,
+    /// Time step (s).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Output interval (s).
+    #[arg(long)]
+    sample: Option<f64>,
+    /// Seed of the antisymmetric perturbation.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Amplitude of the seeded antisymmetric perturbation.
+    #[arg(long)]
+    noise: Option<f64>,
+    /// Output Parquet file of the time series.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Also write the fields (long format) to `<out stem>_fields.parquet`.
+    #[arg(long)]
+    fields: bool,
+    /// Print a JSON summary to stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args, Debug)]
+struct StabilityArgs {
+    /// Substrate friction γ (kg/s).
+    #[arg(long)]
+    gamma: Option<f64>,
+    /// Number of Chebyshev nodes.
+    #[arg(long)]
+    n: Option<usize>,
+    /// Péclet number: report the leading eigenvalues there instead of the Pe_cr search.
+    #[arg(long)]
+    pe: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Entry point of the `porodrop` binary.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let kind = e.kind();
+            let _ = e.print();
+            return if matches!(
+                kind,
+                clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion
+            ) {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(2)
+            };
+        }
+    };
+    let result = match cli.command {
+        Command::Simulate(a) => simulate_cmd(a),
+        Command::Stability(a) => stability_cmd(a),
+        Command::Figure { id, force } => crate::targets::run_target(&id, force),
+        Command::Figures { force } => crate::targets::run_all(force),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("porodrop: error: {e}");
+            match e {
+                FigError::Solver(solver::Error::BlowUp { .. }) => ExitCode::from(1),
+                _ => ExitCode::from(2),
+            }
+        }
+    }
+}
+
+fn build_scene(a: &SimulateArgs) -> Result<Scene, FigError> {
+    let mut scene = match &a.config {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| FigError::Other(format!("cannot read {}: {e}", p.display())))?;
+            Scene::from_toml(&text).map_err(|e| FigError::Other(format!("{}: {e}", p.display())))?
+        }
+        None => Scene::from_toml("").map_err(FigError::Solver)?,
+    };
+    if let Some(v) = a.pe {
+        scene.params.pe = v;
+    }
+    if let Some(v) = a.gamma {
+        scene.params.gamma = v;
+    }
+    if let Some(v) = a.n {
+        scene.params.n = v;
+    }
+    if let Some(v) = a.t_end {
+        scene.run.t_end_s = v;
+    }
+    if let Some(v) = &a.scheme {
+        scene.run.scheme = v.clone();
+    }
+    if let Some(v) = a.dt {
+        scene.run.dt_s = v;
+    }
+    if let Some(v) = a.sample {
+        scene.run.sample_s = v;
+    }
+    if let Some(v) = a.seed {
+        scene.initial.seed = v;
+    }
+    if let Some(v) = a.noise {
+        scene.initial.antisymmetric_amplitude = v;
+    }
+    if a.fields && scene.record.field_points == 0 {
+        scene.record.field_points = 64;
+        scene.record.field_sample_s = scene.run.sample_s;
+    }
+    scene.validate()?;
+    Ok(scene)
+}
+
+fn simulate_cmd(a: SimulateArgs) -> Result<(), FigError> {
+    let scene = build_scene(&a)?;
+    if a.fields && a.out.is_none() {
+        return Err(FigError::Other("--fields needs --out FILE.parquet".into()));
+    }
+    if let Some(out) = &a.out {
+        if out.extension().and_then(|e| e.to_str()) != Some("parquet") {
+            return Err(FigError::Other(format!(
+                "--out {}: the output file must end in .parquet",
+                out.display()
+            )));
+        }
+    }
+    let rec = simulate(&scene)?;
+    if let Some(out) = &a.out {
+        let meta = provenance(&scene, "simulate");
+        write_parquet_atomic(out, &mut timeseries_frame(&rec)?, &meta)?;
+        if a.fields {
+            let stem = out.with_extension("");
+            let fpath = PathBuf::from(format!("{}_fields.parquet", stem.display()));
+            write_parquet_atomic(&fpath, &mut fields_frame(&rec)?, &meta)?;
+        }
+    }
+    let t: Vec<f64> = rec.series.iter().map(|o| o.t_s).collect();
+    let x: Vec<f64> = rec.series.iter().map(|o| o.position_um).collect();
+    let v: Vec<f64> = rec
+        .series
+        .iter()
+        .map(|o| o.boundary_velocity_um_s)
+        .collect();
+    let (t0, t1) = (t[0], *t.last().unwrap());
+    let half = 0.5 * (t0 + t1);
+    let q0 = rec.series[0].total_regulator_um;
+    let drift = rec
+        .series
+        .iter()
+        .map(|o| ((o.total_regulator_um - q0) / q0).abs())
+        .fold(0.0, f64::max);
+    let summary = serde_json::json!({
+        "wall_s": rec.stats.wall_s,
+        "steps": rec.stats.steps,
+        "rhs_evals": rec.stats.rhs_evals,
+        "dt_s": rec.stats.dt_s,
+        "window_s": [half, t1],
+        "position_amplitude_um": amplitude(&t, &x, half, t1),
+        "position_period_s": period(&t, &x, half, t1),
+        "max_speed_um_s": max_abs(&t, &v, half, t1),
+        "regulator_drift_rel": drift,
+    });
+    if a.json {
+        println!("{summary}");
+    } else {
+        println!(
+            "simulated {t1} s with {} (dt {} s, N {}) in {:.3} s: {} steps",
+            scene.run.scheme, rec.stats.dt_s, scene.params.n, rec.stats.wall_s, rec.stats.steps
+        );
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).unwrap_or_default()
+        );
+    }
+    Ok(())
+}
+
+fn stability_cmd(a: StabilityArgs) -> Result<(), FigError> {
+    let mut p = solver::Params::default();
+    if let Some(g) = a.gamma {
+        p.gamma = g;
+    }
+    if let Some(n) = a.n {
+        p.n = n;
+    }
+    if let Some(pe) = a.pe {
+        p.pe = pe;
+    }
+    p.validate()?;
+    let out = if a.pe.is_some() {
+        let model = Model::new(p.clone())?;
+        let ms = modes(&model)?;
+        serde_json::json!({
+            "pe": p.pe, "gamma": p.gamma, "n": p.n,
+            "leading_symmetric": leading(&ms, Symmetry::Symmetric),
+            "leading_antisymmetric": leading(&ms, Symmetry::Antisymmetric),
+            "modes": ms.iter().take(8).collect::<Vec<_>>(),
+        })
+    } else {
+        let s = critical_pe(&p, Symmetry::Symmetric, 0.0, 40.0, 0.5, 1e-6)?;
+        let an = critical_pe(&p, Symmetry::Antisymmetric, 0.0, 40.0, 0.5, 1e-6)?;
+        let overall = match (s.pe_cr, an.pe_cr) {
+            (Some(x), Some(y)) => Some(x.min(y)),
+            (x, y) => x.or(y),
+        };
+        serde_json::json!({
+            "gamma": p.gamma, "n": p.n,
+            "pe_cr": overall,
+            "pe_cr_symmetric": s.pe_cr,
+            "pe_cr_antisymmetric": an.pe_cr,
+            "onset_period_symmetric_s": s.onset_period_s,
+            "onset_period_antisymmetric_s": an.onset_period_s,
+        })
+    };
+    if a.json {
+        println!("{out}");
+    } else {
+        println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
+    }
+    Ok(())
+}

@@ -1,0 +1,198 @@
+//! Fig. 1: regular oscillations of the droplet's position (top) with
+//! spatially antisymmetric regulator oscillations (bottom), Pe = 6,
+//! γ = 1e-5 kg/s. The scene is `figures/scenes/fig1.toml`.
+//!
+//! Key numbers (all from one run, windows defined here once):
+//! - `transition_time_s`: first time `|X(0, t)|` reaches half the saturated
+//!   position amplitude;
+//! - saturated window: the last 2000 s of the run;
+//! - `antisymmetric_period_s`: mean period of `X(0, t)` over the saturated
+//!   window (interpolated crossings of its mean);
+//! - `position_amplitude_um`: half the peak-to-peak range of `X(0, t)` there
+//!   (the paper's `u_max`), `position_peak_to_peak_um` the range itself
+//!   (the paper's displacement `d`);
+//! - `max_speed_um_s`: the largest `|U(0, t)|` there (the paper's `v_drop`);
+//! - `symmetric_period_s`: mean period of `c(L/2, t)` over
+//!   `[500 s, transition_time_s / 2]`, inside the symmetric phase;
+//! - `com_speed_max_um_s`: the largest `|<U>|` over the whole run (zero by the
+//!   no-net-motion identity);
+//! - `regulator_drift_rel`: the largest `|∫c(t) - ∫c(0)| / ∫c(0)`.
+//!
+//! Error estimate: the same scene at 1.5× the nodes and half the step; the
+//! absolute differences of every key number are written beside them.
+
+use super::common::*;
+use crate::plot::{save_png_svg, Colormap, Figure, HeatmapPanel, LinePanel, Series, DEFAULT_SIZE};
+use solver::diagnostics::{amplitude, first_reaching, max_abs, period};
+use solver::record::{simulate, Record};
+use solver::Scene;
+use std::collections::BTreeMap;
+
+/// Figure id.
+pub const ID: &str = "fig1";
+
+/// Length of the saturated window at the end of the run (s).
+pub const SATURATED_WINDOW_S: f64 = 2000.0;
+
+/// The key numbers of a Fig. 1 run.
+pub fn key_numbers(rec: &Record) -> Result<BTreeMap<String, f64>, FigError> {
+    let s = &rec.series;
+    let t: Vec<f64> = s.iter().map(|o| o.t_s).collect();
+    let x: Vec<f64> = s.iter().map(|o| o.position_um).collect();
+    let v: Vec<f64> = s.iter().map(|o| o.boundary_velocity_um_s).collect();
+    let cc: Vec<f64> = s.iter().map(|o| o.c_centre).collect();
+    let t_end = *t
+        .last()
+        .ok_or_else(|| FigError::Other("empty record".into()))?;
+    let (wa, wb) = (t_end - SATURATED_WINDOW_S, t_end);
+    let missing = |what: &str| FigError::Other(format!("fig1: could not measure {what}"));
+    let amp = amplitude(&t, &x, wa, wb).ok_or_else(|| missing("the position amplitude"))?;
+    let transition = first_reaching(&t, &x, amp, 0.5).ok_or_else(|| missing("the transition"))?;
+    let mut out = BTreeMap::new();
+    out.insert("transition_time_s".into(), transition);
+    out.insert(
+        "antisymmetric_period_s".into(),
+        period(&t, &x, wa, wb).ok_or_else(|| missing("the antisymmetric period"))?,
+    );
+    out.insert("position_amplitude_um".into(), amp);
+    out.insert("position_peak_to_peak_um".into(), 2.0 * amp);
+    out.insert(
+        "max_speed_um_s".into(),
+        max_abs(&t, &v, wa, wb).ok_or_else(|| missing("the maximum speed"))?,
+    );
+    out.insert(
+        "symmetric_period_s".into(),
+        period(&t, &cc, 500.0, 0.5 * transition).ok_or_else(|| missing("the symmetric period"))?,
+    );
+    out.insert(
+        "com_speed_max_um_s".into(),
+        s.iter()
+            .map(|o| o.com_velocity_um_s.abs())
+            .fold(0.0, f64::max),
+    );
+    let q0 = s[0].total_regulator_um;
+    out.insert(
+        "regulator_drift_rel".into(),
+        s.iter()
+            .map(|o| ((o.total_regulator_um - q0) / q0).abs())
+            .fold(0.0, f64::max),
+    );
+    Ok(out)
+}
+
+/// The refined scene of the error estimate: 1.5× the nodes, half the step, no fields.
+pub fn refined(scene: &Scene) -> Scene {
+    let mut r = scene.clone();
+    r.params.n = (scene.params.n * 3).div_ceil(2);
+    r.run.dt_s = 0.5 * scene.run.dt_s;
+    r.record.field_points = 0;
+    r
+}
+
+/// Everything Fig. 1 computes: the record, the key numbers and their error estimate.
+pub struct Fig1 {
+    /// The scene that was run.
+    pub scene: Scene,
+    /// The run's record.
+    pub record: Record,
+    /// Key numbers.
+    pub numbers: BTreeMap<String, f64>,
+    /// `|value(refined) - value|` per key number.
+    pub error_estimate: BTreeMap<String, f64>,
+}
+
+/// Run the Fig. 1 scene and its refinement and compute the key numbers.
+pub fn compute(scene: &Scene) -> Result<Fig1, FigError> {
+    let record = simulate(scene)?;
+    let numbers = key_numbers(&record)?;
+    let fine = key_numbers(&simulate(&refined(scene))?)?;
+    let error_estimate = numbers
+        .iter()
+        .map(|(k, v)| (k.clone(), (fine[k] - v).abs()))
+        .collect();
+    Ok(Fig1 {
+        scene: scene.clone(),
+        record,
+        numbers,
+        error_estimate,
+    })
+}
+
+/// The summary written to `data/fig1/summary.json`.
+pub fn summary(f: &Fig1) -> BTreeMap<String, serde_json::Value> {
+    let mut m: BTreeMap<String, serde_json::Value> = f
+        .numbers
+        .iter()
+        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+        .collect();
+    m.insert("error_estimate".into(), serde_json::json!(f.error_estimate));
+    let r = refined(&f.scene);
+    m.insert(
+        "resolution".into(),
+        serde_json::json!({
+            "scheme": f.scene.run.scheme, "n": f.scene.params.n, "dt_s": f.scene.run.dt_s,
+            "reference_n": r.params.n, "reference_dt_s": r.run.dt_s,
+            "steps": f.record.stats.steps, "rhs_evals": f.record.stats.rhs_evals,
+        }),
+    );
+    m
+}
+
+/// Draw Fig. 1 from the record: position over time above the body-frame
+/// kymograph of `c`.
+pub fn plot(rec: &Record, stem: &std::path::Path) -> Result<(), FigError> {
+    let t: Vec<f64> = rec.series.iter().map(|o| o.t_s).collect();
+    let x: Vec<f64> = rec.series.iter().map(|o| o.position_um).collect();
+    let top = LinePanel::new("time t (s)", "position X(0, t) (µm)")
+        .title("Droplet position (left boundary, lab frame)")
+        .with(Series::new("X(0, t)", t, x));
+    let ft: Vec<f64> = rec.fields.iter().map(|f| f.t_s).collect();
+    let z: Vec<f64> = rec
+        .fields
+        .iter()
+        .flat_map(|f| f.c.iter().copied())
+        .collect();
+    let mut bottom = HeatmapPanel::new(
+        ft,
+        rec.field_x_um.clone(),
+        z,
+        "time t (s)",
+        "body-frame position x (µm)",
+        "regulator c",
+    )
+    .title("Regulator c(x, t), body reference frame")
+    .colormap(Colormap::Viridis);
+    bottom.max_cells = Some((1000, rec.field_x_um.len()));
+    let fig = Figure::new()
+        .title("Fig. 1: Pe = 6, γ = 1e-5 kg/s")
+        .panel(top, 1.0)
+        .panel(bottom, 1.3);
+    save_png_svg(stem, DEFAULT_SIZE, &fig).map_err(|e| FigError::Plot(e.to_string()))?;
+    Ok(())
+}
+
+/// The whole target: simulate, write Parquet, plot, write the summary.
+/// Returns the paths written.
+pub fn run() -> Result<(Fig1, Vec<std::path::PathBuf>), FigError> {
+    let scene = load_scene(ID)?;
+    let f = compute(&scene)?;
+    let dir = data_dir(ID);
+    let ts = dir.join("timeseries.parquet");
+    let fields = dir.join("fields.parquet");
+    write_frame(&ts, &mut timeseries_frame(&f.record)?, &scene, ID)?;
+    write_frame(&fields, &mut fields_frame(&f.record)?, &scene, ID)?;
+    let stem = figure_dir().join(ID);
+    plot(&f.record, &stem)?;
+    let sum = dir.join("summary.json");
+    write_summary(&sum, &summary(&f))?;
+    Ok((
+        f,
+        vec![
+            ts,
+            fields,
+            stem.with_extension("png"),
+            stem.with_extension("svg"),
+            sum,
+        ],
+    ))
+}

@@ -1,0 +1,10 @@
+//! # porodrop figures
+//!
+//! Figure pipeline infrastructure: deterministic Parquet/JSON [`io`] and
+//! PNG/SVG [`plot`]ting with a bundled font.
+
+pub mod cli;
+pub mod figs;
+pub mod io;
+pub mod plot;
+pub mod targets;

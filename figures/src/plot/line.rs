@@ -1,0 +1,382 @@
+//! Line panels: several (x, y) series, legend, axis titles, optional log axes.
+
+use std::ops::Range;
+
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{fmt_log_tick, fmt_tick, split_title, PlotError, Style, FONT};
+
+/// Default series colours (matplotlib "tab10").
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(0x1f, 0x77, 0xb4),
+    RGBColor(0xff, 0x7f, 0x0e),
+    RGBColor(0x2c, 0xa0, 0x2c),
+    RGBColor(0xd6, 0x27, 0x28),
+    RGBColor(0x94, 0x67, 0xbd),
+    RGBColor(0x8c, 0x56, 0x4b),
+    RGBColor(0xe3, 0x77, 0xc2),
+    RGBColor(0x7f, 0x7f, 0x7f),
+    RGBColor(0xbc, 0xbd, 0x22),
+    RGBColor(0x17, 0xbe, 0xcf),
+];
+
+/// How a series is stroked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LineStyle {
+    /// Solid line.
+    #[default]
+    Solid,
+    /// Dashed line.
+    Dashed,
+    /// Markers only (filled circles), no line.
+    Markers,
+    /// Solid line with markers at the data points.
+    LineMarkers,
+}
+
+/// Where the legend goes (or none).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Legend {
+    /// No legend.
+    None,
+    /// Upper right corner (default).
+    #[default]
+    UpperRight,
+    /// Upper left corner.
+    UpperLeft,
+    /// Lower right corner.
+    LowerRight,
+    /// Lower left corner.
+    LowerLeft,
+}
+
+/// One (x, y) data series.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    /// Legend label; empty → not listed in the legend.
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates (same length as `x`). Non-finite values break the line.
+    pub y: Vec<f64>,
+    /// Colour; `None` → next colour of [`PALETTE`].
+    pub color: Option<RGBColor>,
+    /// Stroke style.
+    pub style: LineStyle,
+}
+
+impl Series {
+    /// Solid series with a label and palette colour.
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series {
+            label: label.into(),
+            x,
+            y,
+            ..Default::default()
+        }
+    }
+    /// Sets the colour.
+    pub fn color(mut self, c: RGBColor) -> Self {
+        self.color = Some(c);
+        self
+    }
+    /// Sets the stroke style.
+    pub fn style(mut self, s: LineStyle) -> Self {
+        self.style = s;
+        self
+    }
+}
+
+/// A panel of line plots.
+#[derive(Clone, Debug, Default)]
+pub struct LinePanel {
+    /// Optional title above the panel.
+    pub title: Option<String>,
+    /// Horizontal axis title, with unit, e.g. `"time t (s)"`.
+    pub x_label: String,
+    /// Vertical axis title, with unit, e.g. `"position (µm)"`.
+    pub y_label: String,
+    /// The data.
+    pub series: Vec<Series>,
+    /// Logarithmic horizontal axis (non-positive x are dropped).
+    pub log_x: bool,
+    /// Logarithmic vertical axis (non-positive y are dropped).
+    pub log_y: bool,
+    /// Fixed x range; `None` → data range.
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range; `None` → data range with 5 % padding.
+    pub y_range: Option<(f64, f64)>,
+    /// Legend position.
+    pub legend: Legend,
+    /// Horizontal reference lines (e.g. y = 0), drawn thin and grey.
+    pub h_lines: Vec<f64>,
+}
+
+impl LinePanel {
+    /// Empty panel with axis titles.
+    pub fn new(x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
+        LinePanel {
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Default::default()
+        }
+    }
+    /// Sets the title.
+    pub fn title(mut self, t: impl Into<String>) -> Self {
+        self.title = Some(t.into());
+        self
+    }
+    /// Adds a series.
+    pub fn with(mut self, s: Series) -> Self {
+        self.series.push(s);
+        self
+    }
+    /// Log-log axes.
+    pub fn log_log(mut self) -> Self {
+        self.log_x = true;
+        self.log_y = true;
+        self
+    }
+    /// Sets the legend position.
+    pub fn legend(mut self, l: Legend) -> Self {
+        self.legend = l;
+        self
+    }
+
+    fn keep(&self, x: f64, y: f64) -> bool {
+        x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0) && (!self.log_y || y > 0.0)
+    }
+
+    /// Runs of plottable points of series `s` (a non-plottable point breaks the line).
+    fn segments(&self, s: &Series) -> Vec<Vec<(f64, f64)>> {
+        let mut out = Vec::new();
+        let mut cur = Vec::new();
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            if self.keep(x, y) {
+                cur.push((x, y));
+            } else if !cur.is_empty() {
+                out.push(std::mem::take(&mut cur));
+            }
+        }
+        if !cur.is_empty() {
+            out.push(cur);
+        }
+        out
+    }
+
+    fn data_range(&self, pick_x: bool) -> Option<(f64, f64)> {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for s in &self.series {
+            for (&x, &y) in s.x.iter().zip(&s.y) {
+                if self.keep(x, y) {
+                    let v = if pick_x { x } else { y };
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+        }
+        if !pick_x {
+            for &v in &self.h_lines {
+                if v.is_finite() && (!self.log_y || v > 0.0) {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    }
+
+    /// Draws the panel onto `area`.
+    pub fn draw_on<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        style: &Style,
+    ) -> Result<(), PlotError> {
+        for s in &self.series {
+            if s.x.len() != s.y.len() {
+                return Err(PlotError::Data(format!(
+                    "series '{}': x has {} points, y has {}",
+                    s.label,
+                    s.x.len(),
+                    s.y.len()
+                )));
+            }
+        }
+        let area = split_title(area, self.title.as_deref(), style)?;
+        let (w, _) = area.dim_in_pixel();
+        let area = if style.reserve_right > 0 && style.reserve_right < w {
+            area.split_horizontally(w - style.reserve_right).0
+        } else {
+            area
+        };
+        let xr = axis_range(self.x_range, self.data_range(true), self.log_x, 0.0);
+        let yr = axis_range(self.y_range, self.data_range(false), self.log_y, 0.05);
+        match (self.log_x, self.log_y) {
+            (false, false) => self.draw_in(&area, style, xr, yr),
+            (true, false) => self.draw_in(&area, style, xr.log_scale(), yr),
+            (false, true) => self.draw_in(&area, style, xr, yr.log_scale()),
+            (true, true) => self.draw_in(&area, style, xr.log_scale(), yr.log_scale()),
+        }
+    }
+
+    fn draw_in<DB, X, Y>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        st: &Style,
+        xr: X,
+        yr: Y,
+    ) -> Result<(), PlotError>
+    where
+        DB: DrawingBackend,
+        X: AsRangedCoord<Value = f64>,
+        Y: AsRangedCoord<Value = f64>,
+        X::CoordDescType: ValueFormatter<f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let mut chart = ChartBuilder::on(area)
+            .margin(st.margin())
+            .margin_right(st.px(30.0))
+            .x_label_area_size(st.px(70.0))
+            .y_label_area_size(st.px(100.0))
+            .build_cartesian_2d(xr, yr)?;
+
+        let xfmt = if self.log_x { fmt_log_tick } else { fmt_tick };
+        let yfmt = if self.log_y { fmt_log_tick } else { fmt_tick };
+        let xf = |v: &f64| xfmt(*v);
+        let yf = |v: &f64| yfmt(*v);
+        chart
+            .configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc(self.y_label.as_str())
+            .axis_desc_style((FONT, st.label()))
+            .label_style((FONT, st.tick()))
+            .x_label_formatter(&xf)
+            .y_label_formatter(&yf)
+            .x_labels(8)
+            .y_labels(8)
+            .x_max_light_lines(2)
+            .y_max_light_lines(2)
+            .light_line_style(RGBColor(235, 235, 235))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .axis_style(BLACK.stroke_width(st.px(1.5)))
+            .draw()?;
+
+        let (x0, x1) = {
+            let r: Range<f64> = chart.x_range();
+            (r.start, r.end)
+        };
+        for &h in &self.h_lines {
+            chart.draw_series(LineSeries::new(
+                [(x0, h), (x1, h)],
+                RGBColor(120, 120, 120).stroke_width(st.px(1.5)),
+            ))?;
+        }
+
+        let lw = st.line_width();
+        let mut has_legend = false;
+        for (i, s) in self.series.iter().enumerate() {
+            let color = s.color.unwrap_or(PALETTE[i % PALETTE.len()]);
+            let stroke = color.stroke_width(lw);
+            let r = st.px(4.0);
+            let mut first = true;
+            for seg in self.segments(s) {
+                let anno = match s.style {
+                    LineStyle::Solid | LineStyle::LineMarkers => {
+                        chart.draw_series(LineSeries::new(seg.iter().copied(), stroke))?
+                    }
+                    LineStyle::Dashed => chart.draw_series(DashedLineSeries::new(
+                        seg.iter().copied(),
+                        st.px(12.0),
+                        st.px(7.0),
+                        stroke,
+                    ))?,
+                    LineStyle::Markers => {
+                        chart.draw_series(seg.iter().map(|&p| Circle::new(p, r, color.filled())))?
+                    }
+                };
+                if first && !s.label.is_empty() {
+                    let sty = s.style;
+                    let half = st.px(14.0) as i32;
+                    anno.label(s.label.as_str()).legend(move |(x, y)| {
+                        let stroke = color.stroke_width(lw);
+                        let seg = half * 2 / 3;
+                        let (p1, p2) = match sty {
+                            LineStyle::Dashed => (
+                                vec![(0, 0), (seg, 0)],
+                                vec![(2 * half - seg, 0), (2 * half, 0)],
+                            ),
+                            LineStyle::Markers => (vec![], vec![]),
+                            _ => (vec![(0, 0), (2 * half, 0)], vec![]),
+                        };
+                        let marker = matches!(sty, LineStyle::Markers | LineStyle::LineMarkers);
+                        let fill = if marker {
+                            color.filled()
+                        } else {
+                            color.mix(0.0).filled()
+                        };
+                        EmptyElement::at((x, y))
+                            + PathElement::new(p1, stroke)
+                            + PathElement::new(p2, stroke)
+                            + Circle::new((half, 0), if marker { r } else { 0 }, fill)
+                    });
+                    has_legend = true;
+                }
+                first = false;
+                if s.style == LineStyle::LineMarkers {
+                    chart.draw_series(seg.iter().map(|&p| Circle::new(p, r, color.filled())))?;
+                }
+            }
+        }
+
+        if has_legend && self.legend != Legend::None {
+            let pos = match self.legend {
+                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Legend::LowerRight => SeriesLabelPosition::LowerRight,
+                Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+                _ => SeriesLabelPosition::UpperRight,
+            };
+            chart
+                .configure_series_labels()
+                .position(pos)
+                .margin(st.px(12.0))
+                .legend_area_size(st.px(40.0))
+                .label_font((FONT, st.legend()))
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(160, 160, 160))
+                .draw()?;
+        }
+        Ok(())
+    }
+}
+
+/// Axis range from a fixed range or the data range (padded by `pad` of the
+/// span, multiplicatively on log axes); never empty.
+fn axis_range(
+    fixed: Option<(f64, f64)>,
+    data: Option<(f64, f64)>,
+    log: bool,
+    pad: f64,
+) -> Range<f64> {
+    if let Some((a, b)) = fixed {
+        return a..b;
+    }
+    let (lo, hi) = data.unwrap_or(if log { (0.1, 10.0) } else { (0.0, 1.0) });
+    if log {
+        let (l, h) = (lo.log10(), hi.log10());
+        let (l, h) = if h > l { (l, h) } else { (l - 0.5, h + 0.5) };
+        let p = (h - l) * pad;
+        10f64.powf(l - p)..10f64.powf(h + p)
+    } else {
+        let (l, h) = if hi > lo {
+            (lo, hi)
+        } else {
+            let d = if lo == 0.0 { 1.0 } else { lo.abs() * 0.05 };
+            (lo - d, hi + d)
+        };
+        let p = (h - l) * pad;
+        (l - p)..(h + p)
+    }
+}

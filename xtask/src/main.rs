@@ -1,0 +1,166 @@
+//! `cargo xtask <target>`: thin task runner for porodrop.
+//!
+//! Every figure target shells out to the `porodrop` binary of the
+//! `porodrop-figures` package in the (single, optimised) dev profile; this
+//! crate deliberately depends on nothing heavy so it compiles in seconds.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use xshell::{cmd, Shell};
+
+const USAGE: &str = "\
+usage: cargo xtask <target> [flags]
+
+targets:
+  figures                 all figures            (porodrop figures [flags])
+  fig1 fig2 fig3 fig4 fig5 appendix_b
+                          one figure             (porodrop figure <name> [flags])
+  bench                   benchmarks             (porodrop bench [flags])
+  report                  the report             (porodrop figure report [flags])
+  check                   cargo fmt --check, clippy -D warnings, cargo test
+  help                    this text
+
+flags (figure targets, bench, report):
+  --force                 recompute even if cached outputs are up to date
+  --quick                 reduced resolution / shorter runs
+  --jobs N, --jobs=N      worker threads
+  --out DIR, --out=DIR    output directory
+  -v, --verbose           more output
+  -- ARGS...              pass ARGS to porodrop verbatim
+
+The single dev profile (opt-level 3) is used throughout; --release is never passed.";
+
+const FIGURES: [&str; 6] = ["fig1", "fig2", "fig3", "fig4", "fig5", "appendix_b"];
+
+/// What to run.
+#[derive(Debug, PartialEq, Eq)]
+enum Task {
+    /// `porodrop <args...>`.
+    Porodrop(Vec<String>),
+    /// fmt + clippy + test.
+    Check,
+    /// Print usage.
+    Help,
+}
+
+/// Parses `cargo xtask` arguments (everything after `xtask`). Errors are one
+/// line, shown with the usage text and exit code 2.
+fn parse(args: &[String]) -> Result<Task, String> {
+    let Some((target, rest)) = args.split_first() else {
+        return Err("missing target".into());
+    };
+    let mut base: Vec<String> = match target.as_str() {
+        "help" | "-h" | "--help" => return Ok(Task::Help),
+        "check" => {
+            return match rest.first() {
+                None => Ok(Task::Check),
+                Some(f) => Err(format!("`check` takes no flags, got `{f}`")),
+            }
+        }
+        "figures" => vec!["figures".into()],
+        "bench" => vec!["bench".into()],
+        "report" => vec!["figure".into(), "report".into()],
+        t if FIGURES.contains(&t) => vec!["figure".into(), t.into()],
+        t => return Err(format!("unknown target `{t}`")),
+    };
+    let mut it = rest.iter();
+    while let Some(flag) = it.next() {
+        let f = flag.as_str();
+        match f {
+            "--force" | "--quick" | "-v" | "--verbose" => base.push(f.into()),
+            "--jobs" | "--out" => {
+                let Some(v) = it.next() else {
+                    return Err(format!("flag `{f}` needs a value"));
+                };
+                base.push(f.into());
+                base.push(v.clone());
+            }
+            "--" => {
+                base.extend(it.by_ref().cloned());
+            }
+            _ if f.starts_with("--jobs=") || f.starts_with("--out=") => base.push(f.into()),
+            _ => return Err(format!("unknown flag `{f}` for target `{target}`")),
+        }
+    }
+    Ok(Task::Porodrop(base))
+}
+
+/// Workspace root: the parent of this crate's manifest directory.
+fn workspace_root() -> PathBuf {
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    here.parent().map(PathBuf::from).unwrap_or(here)
+}
+
+fn run(task: Task) -> Result<(), xshell::Error> {
+    let sh = Shell::new()?;
+    sh.change_dir(workspace_root());
+    match task {
+        Task::Help => println!("{USAGE}"),
+        Task::Porodrop(args) => cmd!(
+            sh,
+            "cargo run --quiet -p porodrop-figures --bin porodrop -- {args...}"
+        )
+        .run()?,
+        Task::Check => {
+            cmd!(sh, "cargo fmt --all -- --check").run()?;
+            cmd!(sh, "cargo clippy --workspace --all-targets -- -D warnings").run()?;
+            cmd!(sh, "cargo test --workspace").run()?;
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let task = match parse(&args) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("xtask: error: {e}\n\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(task) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(args: &[&str]) -> Result<Task, String> {
+        parse(&args.iter().map(|s| s.to_string()).collect::<Vec<_>>())
+    }
+
+    fn v(args: &[&str]) -> Task {
+        Task::Porodrop(args.iter().map(|s| s.to_string()).collect())
+    }
+
+    #[test]
+    fn targets_map_to_porodrop_commands() {
+        assert_eq!(p(&["figures", "--force"]), Ok(v(&["figures", "--force"])));
+        assert_eq!(p(&["fig3"]), Ok(v(&["figure", "fig3"])));
+        assert_eq!(
+            p(&["appendix_b", "--jobs", "2", "--out=x"]),
+            Ok(v(&["figure", "appendix_b", "--jobs", "2", "--out=x"]))
+        );
+        assert_eq!(p(&["bench", "--", "--raw"]), Ok(v(&["bench", "--raw"])));
+        assert_eq!(p(&["report"]), Ok(v(&["figure", "report"])));
+        assert_eq!(p(&["check"]), Ok(Task::Check));
+        assert_eq!(p(&["help"]), Ok(Task::Help));
+    }
+
+    #[test]
+    fn bad_input_is_rejected() {
+        assert!(p(&[]).is_err());
+        assert!(p(&["fig9"]).is_err());
+        assert!(p(&["fig1", "--release"]).is_err());
+        assert!(p(&["fig1", "--jobs"]).is_err());
+        assert!(p(&["check", "--force"]).is_err());
+    }
+}
