@@ -51,31 +51,31 @@ struct SimulateArgs {
     #[arg(long)]
     config: Option<PathBuf>,
     /// Péclet number.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pe: Option<f64>,
     /// Substrate friction γ (kg/s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     gamma: Option<f64>,
     /// Number of Chebyshev nodes.
     #[arg(long)]
     n: Option<usize>,
     /// End time (s).
-    #[arg(long = "t-end")]
+    #[arg(long = "t-end", allow_hyphen_values = true)]
     t_end: Option<f64>,
     /// Scheme name.
     #[arg(long)]
     scheme: Option<String>,
     /// Time step (s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
     /// Output interval (s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     sample: Option<f64>,
     /// Seed of the antisymmetric perturbation.
     #[arg(long)]
     seed: Option<u64>,
     /// Amplitude of the seeded antisymmetric perturbation.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     noise: Option<f64>,
     /// Output Parquet file of the time series.
     #[arg(long)]
@@ -91,13 +91,13 @@ struct SimulateArgs {
 #[derive(clap::Args, Debug)]
 struct StabilityArgs {
     /// Substrate friction γ (kg/s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     gamma: Option<f64>,
     /// Number of Chebyshev nodes.
     #[arg(long)]
     n: Option<usize>,
     /// Péclet number: report the leading eigenvalues there instead of the Pe_cr search.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pe: Option<f64>,
     /// Print JSON.
     #[arg(long)]

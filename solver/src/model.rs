@@ -123,8 +123,10 @@ pub struct Model {
     /// `-D1` for the advective flux, with `q^T D1 = e_{N-1} - e_0` enforced
     /// to round-off (1/µm).
     advection: Dense,
-    /// Bordered integration operator for the pressure: inverse of
-    /// `[e_0^T; D1 rows 1..N-1]`.
+    /// Bordered integration operator for the pressure: inverse of `D1`
+    /// with rows 0 and N-1 replaced by `e_0^T`, `e_{N-1}^T` (`p'` from
+    /// eq. (b) at the interior nodes, `S = 0` at both ends, as in the
+    /// monolithic system).
     pressure_integrator: Dense,
 }
 
@@ -195,8 +197,10 @@ impl Model {
         advection.correct_weighted_column_sums(&grid.q_um, &target);
 
         let mut bordered = grid.d1.clone();
-        bordered.row_mut(0).iter_mut().for_each(|v| *v = 0.0);
-        bordered[(0, 0)] = 1.0;
+        for i in [0, n - 1] {
+            bordered.row_mut(i).iter_mut().for_each(|v| *v = 0.0);
+            bordered[(i, i)] = 1.0;
+        }
         let pressure_integrator = bordered.inverse()?;
 
         Ok(Model {
@@ -324,12 +328,15 @@ impl Model {
         let ddv = d1.apply(&dv);
         let du = d1.apply(&state.u_um);
         let dgel = d1.apply(&gel);
-        let p0 =
-            rg * (p.youngs_modulus * du[0] + p.eta_g * dgel[0] + tension[0]) + rf * p.eta_f * dv[0];
+        // p at an end from the stress-free condition S = 0 there.
+        let p_end = |i: usize| {
+            rg * (p.youngs_modulus * du[i] + p.eta_g * dgel[i] + tension[i]) + rf * p.eta_f * dv[i]
+        };
         let mut rhs: Vec<f64> = (0..n)
             .map(|i| p.eta_f * ddv[i] - rg * p.beta * w[i])
             .collect();
-        rhs[0] = p0;
+        rhs[0] = p_end(0);
+        rhs[n - 1] = p_end(n - 1);
         let pressure = self.pressure_integrator.apply(&rhs);
         Ok(Mechanics {
             w_um_s: w,
@@ -429,7 +436,7 @@ mod tests {
             .max(p.xi());
         assert!(stress[0].abs() < 1e-10 * smax, "S(0) = {}", stress[0]);
         assert!(
-            stress[n - 1].abs() < 1e-8 * smax,
+            stress[n - 1].abs() < 1e-10 * smax,
             "S(L) = {}",
             stress[n - 1]
         );

@@ -25,6 +25,7 @@ use super::common::*;
 use crate::plot::{save_png_svg, Colormap, Figure, HeatmapPanel, LinePanel, Series, DEFAULT_SIZE};
 use solver::diagnostics::{amplitude, first_reaching, max_abs, period};
 use solver::record::{simulate, Record};
+use solver::stability::{critical_pe, Symmetry};
 use solver::Scene;
 use std::collections::BTreeMap;
 
@@ -104,11 +105,23 @@ pub struct Fig1 {
 /// Run the Fig. 1 scene and its refinement and compute the key numbers.
 pub fn compute(scene: &Scene) -> Result<Fig1, FigError> {
     let record = simulate(scene)?;
-    let numbers = key_numbers(&record)?;
+    let mut numbers = key_numbers(&record)?;
+    // Linear stability of the HSS at the scene's parameters (the paper
+    // quotes Pe_cr = 5.5 for γ = 1e-5 kg/s).
+    for (sym, key) in [
+        (Symmetry::Symmetric, "symmetric"),
+        (Symmetry::Antisymmetric, "antisymmetric"),
+    ] {
+        let c = critical_pe(&scene.params, sym, 0.0, 40.0, 0.5, 1e-6)?;
+        if let (Some(pe), Some(per)) = (c.pe_cr, c.onset_period_s) {
+            numbers.insert(format!("pe_cr_{key}"), pe);
+            numbers.insert(format!("onset_period_{key}_s"), per);
+        }
+    }
     let fine = key_numbers(&simulate(&refined(scene))?)?;
-    let error_estimate = numbers
+    let error_estimate = fine
         .iter()
-        .map(|(k, v)| (k.clone(), (fine[k] - v).abs()))
+        .map(|(k, v)| (k.clone(), (numbers[k] - v).abs()))
         .collect();
     Ok(Fig1 {
         scene: scene.clone(),

@@ -1,0 +1,119 @@
+//! Temporal convergence of every scheme on a smooth nonlinear solution at
+//! fixed N: observed orders from errors at dt, dt/2, dt/4.
+
+use porodrop_tests::{fixed, integrate, max_abs, max_diff, model, observed_orders, sci};
+use solver::initial::Perturbation;
+use solver::scheme::imex_tableaux;
+use solver::{Model, State};
+
+const T_END: f64 = 20.0;
+
+/// N = 32, Pe = 7 (above both thresholds: the solution grows and becomes
+/// nonlinear, max|c - c0| ≈ 0.2 and max|u| ≈ 6.5 µm at 20 s), visible
+/// perturbation of both symmetry classes.
+fn setup() -> (Model, State) {
+    let model = model(32, 7.0, 1e-5);
+    let s0 = Perturbation {
+        symmetric_amplitude: 0.05,
+        antisymmetric_amplitude: 0.01,
+        seed: 1,
+    }
+    .state(&model);
+    (model, s0)
+}
+
+/// Reference: ars443 at dt = 0.05/64. Its error (≈ 6e-12 in c by the
+/// third-order extrapolation of the errors printed below) is far below
+/// the smallest error measured against it (≈ 2.6e-8).
+fn reference(model: &Model, s0: &State) -> State {
+    let mut r = s0.clone();
+    integrate(model, &mut r, "ars443", 0.05 / 64.0, T_END).unwrap();
+    r
+}
+
+/// Max-norm errors of `c` and of `u` (relative to max|u_ref|) at dt, dt/2, dt/4.
+fn errors(model: &Model, s0: &State, r: &State, name: &str, dt: f64) -> (Vec<f64>, Vec<f64>) {
+    let umax = max_abs(&r.u_um);
+    let (mut ec, mut eu) = (Vec::new(), Vec::new());
+    for k in 0..3 {
+        let mut s = s0.clone();
+        integrate(model, &mut s, name, dt / 2f64.powi(k), T_END).unwrap();
+        ec.push(max_diff(&s.c, &r.c));
+        eu.push(max_diff(&s.u_um, &r.u_um) / umax);
+    }
+    (ec, eu)
+}
+
+fn check_orders(name: &str, design: u32, dt: f64, ec: &[f64], eu: &[f64]) {
+    let (oc, ou) = (observed_orders(ec), observed_orders(eu));
+    println!(
+        "{name} (design order {design}), dt = {dt}, {}, {}: errors c {}, u/max|u| {}; \
+         observed orders c {}, u {}",
+        dt / 2.0,
+        dt / 4.0,
+        sci(ec),
+        sci(eu),
+        fixed(&oc),
+        fixed(&ou)
+    );
+    for o in oc.iter().chain(&ou) {
+        assert!(
+            (o - design as f64).abs() <= 0.3,
+            "{name}: observed order {o} vs design {design}"
+        );
+    }
+    // Errors well above the reference's error and round-off.
+    assert!(
+        ec[2] > 1e-9 && eu[2] > 1e-9,
+        "{name}: errors too small to measure"
+    );
+}
+
+#[test]
+fn imex_schemes_converge_at_their_design_order() {
+    let (model, s0) = setup();
+    let r = reference(&model, &s0);
+    // Steps in the asymptotic range of each scheme (errors at dt = 0.8 ... 0.00625
+    // were scanned: ars111 and ars222 are asymptotic below 0.1, ars443 below
+    // 0.05; the largest steps here still sit well above round-off).
+    let tableaux = imex_tableaux();
+    assert_eq!(tableaux.len(), 3, "a new tableau needs a step choice here");
+    for t in &tableaux {
+        let dt = match t.name {
+            "ars111" => 0.05,
+            "ars222" => 0.1,
+            "ars443" => 0.05,
+            other => panic!("no step chosen for {other}"),
+        };
+        let (ec, eu) = errors(&model, &s0, &r, t.name, dt);
+        check_orders(t.name, t.order, dt, &ec, &eu);
+    }
+}
+
+#[test]
+fn paper_scheme_is_first_order_and_converges_to_the_reduced_model() {
+    let (model, s0) = setup();
+    let r = reference(&model, &s0);
+    let dt = 0.025;
+    let (ec, eu) = errors(&model, &s0, &r, "paper", dt);
+    check_orders("paper", 1, dt, &ec, &eu);
+    // Richardson limit of the paper scheme (2 y(dt/2) - y(dt)): its distance
+    // to the reduced model is the difference of the two spatial
+    // discretisations (boundary rows c' = 0 vs the conservative penalty)
+    // plus O(dt²); it must be far below the temporal errors measured, or
+    // the halving above would not be about the time step.
+    let run = |h: f64| {
+        let mut s = s0.clone();
+        integrate(&model, &mut s, "paper", h, T_END).unwrap();
+        s
+    };
+    let (a, b) = (run(dt / 2.0), run(dt / 4.0));
+    let lim: Vec<f64> = a.c.iter().zip(&b.c).map(|(x, y)| 2.0 * y - x).collect();
+    let delta = max_diff(&lim, &r.c);
+    println!(
+        "paper scheme: Richardson limit vs reduced reference, max|Δc| = {delta:.2e} \
+         (error at dt/4 {:.2e})",
+        ec[2]
+    );
+    assert!(delta < 0.05 * ec[2], "{delta:e}");
+}
