@@ -286,11 +286,16 @@ impl Model {
     /// round-off scales with the perturbation, not with `c_0`; `scratch`
     /// holds the shifted field.
     pub fn implicit_rhs(&self, c: &[f64], dc: &mut [f64], scratch: &mut [f64]) {
+        self.deviation_into(c, scratch);
+        self.diffusion.apply_into(scratch, dc);
+    }
+
+    /// `out = c - c_0`.
+    fn deviation_into(&self, c: &[f64], out: &mut [f64]) {
         let c0 = self.params.c0;
-        for (s, &v) in scratch.iter_mut().zip(c) {
+        for (s, &v) in out.iter_mut().zip(c) {
             *s = v - c0;
         }
-        self.diffusion.apply_into(scratch, dc);
     }
 
     /// Full right-hand side (explicit + implicit parts).
@@ -303,10 +308,7 @@ impl Model {
         ws: &mut Workspace,
     ) -> Result<()> {
         self.explicit_rhs(u, c, du, dc, ws)?;
-        let c0 = self.params.c0;
-        for (s, &v) in ws.wc.iter_mut().zip(c) {
-            *s = v - c0;
-        }
+        self.deviation_into(c, &mut ws.wc);
         self.diffusion.apply_add(1.0, &ws.wc, dc);
         Ok(())
     }
