@@ -1,11 +1,23 @@
-//! Run drivers: fixed-step integration from a state to an end time, calling
-//! an observer at every sample time. Recording lives here, not in the
+//! Run drivers: integration from a state to an end time, calling an
+//! observer at every sample time. Recording lives here, not in the
 //! steppers; the observer decides what to keep, so memory stays bounded.
+//!
+//! Fixed-step schemes take `dt_s` (reduced to divide `sample_s`) and land on
+//! every sample time. Adaptive schemes (registry `adaptive = true`) start
+//! from `dt_s`, control the step by `rtol`/`atol`, step straight through the
+//! sample times and deliver the samples by dense output
+//! ([`crate::scheme::adaptive`]); only the end time is hit by a step.
 
 use crate::error::{Error, Result};
 use crate::model::{Model, State};
-use crate::scheme::Stepper;
+use crate::scheme::adaptive::{AdaptiveRk, Tolerance};
+use crate::scheme::{imex_tableau, info, names, Stepper};
 use std::time::Instant;
+
+/// Default relative tolerance of adaptive schemes.
+pub const DEFAULT_RTOL: f64 = 1e-6;
+/// Default absolute tolerance of adaptive schemes (µm for `u`, `c` dimensionless).
+pub const DEFAULT_ATOL: f64 = 1e-8;
 
 /// What to run: the scheme, its step, the end time and the sampling.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +30,24 @@ pub struct RunConfig {
     pub t_end_s: f64,
     /// Output interval (s).
     pub sample_s: f64,
+    /// Relative tolerance (adaptive schemes only; fixed-step schemes ignore it).
+    pub rtol: f64,
+    /// Absolute tolerance (adaptive schemes only).
+    pub atol: f64,
+}
+
+impl RunConfig {
+    /// A configuration with the default tolerances.
+    pub fn new(scheme: &str, dt_s: f64, t_end_s: f64, sample_s: f64) -> Self {
+        RunConfig {
+            scheme: scheme.to_string(),
+            dt_s,
+            t_end_s,
+            sample_s,
+            rtol: DEFAULT_RTOL,
+            atol: DEFAULT_ATOL,
+        }
+    }
 }
 
 /// Work done by a run.
@@ -27,7 +57,9 @@ pub struct RunStats {
     pub steps: u64,
     /// Explicit right-hand-side evaluations.
     pub rhs_evals: u64,
-    /// Step actually used (s).
+    /// Rejected steps (adaptive schemes; 0 otherwise).
+    pub rejected_steps: u64,
+    /// Step actually used (s); the mean accepted step of an adaptive run.
     pub dt_s: f64,
     /// Wall time of the stepping (s), excluding set-up.
     pub wall_s: f64,
@@ -71,6 +103,11 @@ where
             cfg.sample_s
         )));
     }
+    let scheme =
+        info(&cfg.scheme).ok_or_else(|| Error::UnknownScheme(cfg.scheme.clone(), names()))?;
+    if scheme.adaptive {
+        return run_adaptive(model, state, cfg, samples, observe);
+    }
     let per_sample = (cfg.sample_s / cfg.dt_s - 1e-9).ceil().max(1.0) as u64;
     let dt = cfg.sample_s / per_sample as f64;
     let t_setup = Instant::now();
@@ -95,7 +132,59 @@ where
     Ok(RunStats {
         steps,
         rhs_evals: stepper.rhs_evals(),
+        rejected_steps: 0,
         dt_s: dt,
+        wall_s: start.elapsed().as_secs_f64(),
+        setup_s,
+    })
+}
+
+fn run_adaptive<F>(
+    model: &Model,
+    state: &mut State,
+    cfg: &RunConfig,
+    samples: u64,
+    mut observe: F,
+) -> Result<RunStats>
+where
+    F: FnMut(&Model, &State) -> Result<()>,
+{
+    let tol = Tolerance {
+        rtol: cfg.rtol,
+        atol: cfg.atol,
+    };
+    let tableau = imex_tableau(&cfg.scheme)
+        .ok_or_else(|| Error::UnknownScheme(cfg.scheme.clone(), names()))??;
+    let t_setup = Instant::now();
+    let mut ad = AdaptiveRk::new(model, tableau, cfg.dt_s, tol)?;
+    let setup_s = t_setup.elapsed().as_secs_f64();
+    state.check()?;
+    observe(model, state)?;
+    let t0 = state.t_s;
+    let t_end = t0 + samples as f64 * cfg.sample_s;
+    let mut sample = state.clone();
+    let start = Instant::now();
+    for k in 1..=samples {
+        let tk = t0 + k as f64 * cfg.sample_s;
+        if k == samples {
+            while state.t_s < t_end {
+                ad.advance(model, state, t_end)?;
+            }
+            state.t_s = t_end;
+            observe(model, state)?;
+        } else {
+            while state.t_s < tk {
+                ad.advance(model, state, t_end)?;
+            }
+            ad.interpolate(tk, state.t_s, state, &mut sample);
+            observe(model, &sample)?;
+        }
+    }
+    Ok(RunStats {
+        steps: ad.accepted(),
+        rhs_evals: ad.rhs_evals(),
+        rejected_steps: ad.rejected(),
+        dt_s: ad.mean_step(),
         wall_s: start.elapsed().as_secs_f64(),
         setup_s,
     })

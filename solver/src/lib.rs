@@ -3,8 +3,8 @@
 //! The numerical core: a Chebyshev–Lobatto [`grid`], the validated model
 //! [`params`], the reduced two-field [`model`] of `shared/design/model.md`,
 //! the time [`scheme`]s (the paper's Appendix A scheme and IMEX schemes),
-//! [`stability`] of the homogeneous steady state, the run [`driver`] and
-//! [`diagnostics`].
+//! [`stability`] of the homogeneous steady state, the run [`driver`],
+//! [`diagnostics`] and the Fourier-mode classifier [`spectrum`].
 //!
 //! Units throughout: micrometres (µm), seconds (s), and the paper's
 //! parameter units (Appendix C) as they stand.
@@ -23,7 +23,16 @@ pub mod params;
 pub mod record;
 pub mod scene;
 pub mod scheme;
+pub mod spectrum;
 pub mod stability;
+
+/// Revision of the numerics: bump it whenever a change alters any computed
+/// number (scheme, model, grid, initial state, recording), so that cached
+/// runs (keyed on the scene, [`VERSION`] and this) are invalidated.
+pub const SOLVER_REVISION: u32 = 1;
+
+/// The solver crate's version (`CARGO_PKG_VERSION`), part of every cache key.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 pub use error::{Error, Result};
 pub use grid::Grid;

@@ -14,6 +14,15 @@
 //! With `G` the Dirichlet inverse of `η_eff d_xx - b`, `w = G f - γ J G1`,
 //! `J = ρ_f <G f> / (1 + γ ρ_f <G1>)`; `G E D2`, `G D1`, `G1` are built once.
 //!
+//! **γ → 0.** The formula is regular at `γ = 0`: then `b = β`, `J = ρ_f <w>`
+//! and nothing is divided by γ. At `γ = 0` the force balance alone no longer
+//! fixes the rigid translation of the droplet; we fix it by the same closure
+//! `∫ U dx = 0` (the centre of mass at rest), which is exactly `J = ρ_f <w>`.
+//! The paper scheme's monolithic matrix with its `∫U = 0` row keeps full
+//! rank there too (condition number ≈ 7.2e5 at N = 32, dt 1e-3 s for every
+//! γ ≤ 1e-7; see the test `vanishing_and_large_substrate_friction` in
+//! `tests/tests/hard_cases.rs`).
+//!
 //! Evolution:
 //!
 //! ```text

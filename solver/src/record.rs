@@ -74,6 +74,8 @@ pub fn simulate_from(scene: &Scene, model: &Model, mut state: State) -> Result<R
         dt_s: scene.run.dt_s,
         t_end_s: scene.run.t_end_s,
         sample_s: scene.run.sample_s,
+        rtol: scene.run.rtol,
+        atol: scene.run.atol,
     };
     let stats = run(model, &mut state, &cfg, |m, s| {
         series.push(Observables::of(m, s)?);

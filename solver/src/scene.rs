@@ -12,6 +12,8 @@
 //! dt_s = 0.05
 //! t_end_s = 4000.0
 //! sample_s = 0.5
+//! rtol = 1e-6         # adaptive schemes only (e.g. "ark436l2sa");
+//! atol = 1e-8         # dt_s is then the initial step
 //! [record]
 //! field_points = 64
 //! field_sample_s = 5.0
@@ -35,6 +37,10 @@ pub struct RunSpec {
     pub t_end_s: f64,
     /// Interval of the scalar time series (s).
     pub sample_s: f64,
+    /// Relative tolerance of adaptive schemes (ignored by fixed-step ones).
+    pub rtol: f64,
+    /// Absolute tolerance of adaptive schemes (µm for `u`; `c` is dimensionless).
+    pub atol: f64,
 }
 
 fn default_scheme() -> String {
@@ -49,6 +55,8 @@ impl Default for RunSpec {
             dt_s: 0.05,
             t_end_s: 1000.0,
             sample_s: 0.5,
+            rtol: crate::driver::DEFAULT_RTOL,
+            atol: crate::driver::DEFAULT_ATOL,
         }
     }
 }
@@ -118,6 +126,15 @@ impl Scene {
         pos("run.dt_s", r.dt_s)?;
         pos("run.t_end_s", r.t_end_s)?;
         pos("run.sample_s", r.sample_s)?;
+        pos("run.rtol", r.rtol)?;
+        pos("run.atol", r.atol)?;
+        if r.rtol >= 1.0 {
+            return Err(Error::InvalidParameter {
+                field: "run.rtol",
+                value: r.rtol.to_string(),
+                reason: "must be below 1",
+            });
+        }
         if r.dt_s > r.sample_s * (1.0 + 1e-12) {
             return Err(Error::InvalidParameter {
                 field: "run.dt_s",
@@ -202,5 +219,12 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("rk99"), "{e}");
+        for bad in ["rtol = 0.0", "rtol = 2.0", "atol = -1e-9", "atol = nan"] {
+            let key = bad.split(' ').next().unwrap();
+            let e = Scene::from_toml(&OK.replace("[run]\n", &format!("[run]\n{bad}\n")))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(&format!("run.{key}")), "{bad}: {e}");
+        }
     }
 }

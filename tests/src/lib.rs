@@ -47,12 +47,7 @@ pub fn samples(
     t_end: f64,
     sample_s: f64,
 ) -> Result<Vec<State>> {
-    let cfg = RunConfig {
-        scheme: scheme.to_string(),
-        dt_s: dt,
-        t_end_s: t_end,
-        sample_s,
-    };
+    let cfg = RunConfig::new(scheme, dt, t_end, sample_s);
     let mut out = Vec::new();
     run(model, state, &cfg, |_, s| {
         out.push(s.clone());

@@ -76,7 +76,11 @@ fn imex_schemes_converge_at_their_design_order() {
     // Steps in the asymptotic range of each scheme (errors at dt = 0.8 ... 0.00625
     // were scanned: ars111 and ars222 are asymptotic below 0.1, ars443 below
     // 0.05; the largest steps here still sit well above round-off).
-    let tableaux = imex_tableaux();
+    // Embedded (adaptive) pairs are covered by solver_convergence_more.rs.
+    let tableaux: Vec<_> = imex_tableaux()
+        .into_iter()
+        .filter(|t| t.embedded_order.is_none())
+        .collect();
     assert_eq!(tableaux.len(), 3, "a new tableau needs a step choice here");
     for t in &tableaux {
         let dt = match t.name {

@@ -51,12 +51,7 @@ fn symmetric_initial_data_stay_symmetric() {
 fn absurd_step_reports_a_blow_up_with_its_time() {
     let model = model(32, 12.0, 1e-5);
     let mut s = Perturbation::default().state(&model);
-    let cfg = RunConfig {
-        scheme: "ars443".into(),
-        dt_s: 50.0,
-        t_end_s: 50_000.0,
-        sample_s: 50.0,
-    };
+    let cfg = RunConfig::new("ars443", 50.0, 50_000.0, 50.0);
     let mut last_ok = f64::NAN;
     let result = run(&model, &mut s, &cfg, |_, st| {
         // Every state handed to the observer must be usable.

@@ -25,7 +25,16 @@ pub struct ImexRk {
     rhs_c: Vec<f64>,
     ws: Workspace,
     rhs_evals: u64,
+    /// Embedded error estimate of the last step, `h Σ (b_j - b̂_j) F(Y_j)`
+    /// (µm and dimensionless); zero for tableaux without an embedding.
+    err_u: Vec<f64>,
+    err_c: Vec<f64>,
 }
+
+/// At most this many cached stage inverses (distinct step sizes); the
+/// oldest is dropped first. Adaptive stepping keeps its steps on a ladder
+/// (see [`super::adaptive`]) so that a handful of entries is reused.
+const MAX_CACHED_INVERSES: usize = 24;
 
 impl ImexRk {
     /// A stepper for `tableau` on `model`.
@@ -43,6 +52,8 @@ impl ImexRk {
             rhs_c: vec![0.0; n],
             ws: Workspace::new(n),
             rhs_evals: 0,
+            err_u: vec![0.0; n],
+            err_c: vec![0.0; n],
         }
     }
 
@@ -74,6 +85,9 @@ impl ImexRk {
         // q^T M = q^T holds exactly for the exact inverse (q^T D L_N = 0);
         // restore it to round-off after the inversion.
         inv.correct_weighted_column_sums(&model.grid.q_um, &model.grid.q_um);
+        if self.inverses.len() >= MAX_CACHED_INVERSES {
+            self.inverses.remove(0);
+        }
         self.inverses.push((h, a, inv));
         Ok(self.inverses.len() - 1)
     }
@@ -91,10 +105,71 @@ impl ImexRk {
 
     /// Advance `state` by one step `h` (s).
     pub fn step(&mut self, model: &Model, state: &mut State, h: f64) -> Result<()> {
+        self.step_impl(model, state, h, false)
+    }
+
+    /// True if stage 1 is `y_n` itself (`c_1 = 0`, no implicit weight on it),
+    /// so that its right-hand side is `F(y_n)`, reusable across a rejected
+    /// step and as the dense-output slope.
+    pub fn explicit_first_stage(&self) -> bool {
+        self.tableau.c[0] == 0.0 && self.tableau.aij(0, 0) == 0.0
+    }
+
+    /// Evaluate stage 1's right-hand side at `state` (requires
+    /// [`Self::explicit_first_stage`]): afterwards [`Self::step_reusing`]
+    /// skips that evaluation and [`Self::slope`] gives `F(state)`.
+    pub fn eval_first_stage(&mut self, model: &Model, state: &State) -> Result<()> {
+        debug_assert!(self.explicit_first_stage());
+        model
+            .explicit_rhs(
+                &state.u_um,
+                &state.c,
+                &mut self.ke_u[0],
+                &mut self.ke_c[0],
+                &mut self.ws,
+            )
+            .map_err(|e| with_time(e, state.t_s))?;
+        self.rhs_evals += 1;
+        model.implicit_rhs(&state.c, &mut self.ki_c[0], &mut self.rhs_c);
+        Ok(())
+    }
+
+    /// `F(y)` of the state given to the last [`Self::eval_first_stage`]
+    /// (or the last step's start): `(du/dt, dc/dt)` into the buffers.
+    pub fn slope(&self, du: &mut [f64], dc: &mut [f64]) {
+        du.copy_from_slice(&self.ke_u[0]);
+        for ((d, a), b) in dc.iter_mut().zip(&self.ke_c[0]).zip(&self.ki_c[0]) {
+            *d = a + b;
+        }
+    }
+
+    /// One step `h` whose stage 1 was already evaluated at `state` by
+    /// [`Self::eval_first_stage`] (or by a rejected step from the same state).
+    pub fn step_reusing(&mut self, model: &Model, state: &mut State, h: f64) -> Result<()> {
+        debug_assert!(self.explicit_first_stage());
+        self.step_impl(model, state, h, true)
+    }
+
+    /// Embedded error estimate of the last step (`u` in µm, `c`); zero
+    /// without an embedding.
+    pub fn error_estimate(&self) -> (&[f64], &[f64]) {
+        (&self.err_u, &self.err_c)
+    }
+
+    fn step_impl(
+        &mut self,
+        model: &Model,
+        state: &mut State,
+        h: f64,
+        first_ready: bool,
+    ) -> Result<()> {
         let s = self.tableau.stages;
         let n = model.n();
         let stiffly = self.tableau.stiffly_accurate();
         for i in 0..s {
+            if i == 0 && first_ready {
+                continue;
+            }
             // Assemble the stage right-hand sides from earlier stages.
             self.stage_u.copy_from_slice(&state.u_um);
             self.rhs_c.copy_from_slice(&state.c);
@@ -142,6 +217,21 @@ impl ImexRk {
                 .map_err(|e| with_time(e, state.t_s + self.tableau.c[i] * h))?;
             self.rhs_evals += 1;
             model.implicit_rhs(&self.stage_c, &mut self.ki_c[i], &mut self.rhs_c);
+        }
+        if let (Some(beh), Some(bih)) = (&self.tableau.be_hat, &self.tableau.bi_hat) {
+            self.err_u.iter_mut().for_each(|v| *v = 0.0);
+            self.err_c.iter_mut().for_each(|v| *v = 0.0);
+            for j in 0..s {
+                let de = h * (self.tableau.be[j] - beh[j]);
+                let di = h * (self.tableau.bi[j] - bih[j]);
+                if de == 0.0 && di == 0.0 {
+                    continue;
+                }
+                for k in 0..n {
+                    self.err_u[k] += de * self.ke_u[j][k];
+                    self.err_c[k] += de * self.ke_c[j][k] + di * self.ki_c[j][k];
+                }
+            }
         }
         if stiffly {
             state.u_um.copy_from_slice(&self.stage_u);

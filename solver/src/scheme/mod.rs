@@ -1,11 +1,17 @@
 //! Time schemes: a registry by name, and one [`Stepper`] that dispatches to
-//! the family loop ([`imex_rk`] for every IMEX Runge–Kutta tableau, [`paper`]
-//! for the paper's Appendix A scheme).
+//! the family loop ([`imex_rk`] for every IMEX Runge–Kutta tableau,
+//! [`multistep`] for every SBDF table, [`etd`] for ETDRK4, [`paper`] for the
+//! paper's Appendix A scheme). Tableaux with an embedded pair are run
+//! adaptively by the driver ([`adaptive`]).
 //!
 //! Adding an IMEX RK scheme adds a tableau to [`tableau`] and a line to
-//! [`imex_tableau`]: no control flow.
+//! [`imex_tableaux`]; an SBDF scheme a table to [`multistep::tables`]: no
+//! control flow.
 
+pub mod adaptive;
+pub mod etd;
 pub mod imex_rk;
+pub mod multistep;
 pub mod paper;
 pub mod tableau;
 
@@ -19,6 +25,10 @@ pub enum Family {
     Paper,
     /// IMEX Runge–Kutta on the reduced model.
     ImexRk,
+    /// IMEX multistep (SBDF) on the reduced model.
+    Multistep,
+    /// Exponential time differencing (ETDRK4) on the reduced model.
+    Exponential,
 }
 
 /// What the registry knows of a scheme.
@@ -30,11 +40,18 @@ pub struct SchemeInfo {
     pub order: u32,
     /// Family.
     pub family: Family,
+    /// Step-size controlled (uses `rtol`/`atol`, `dt_s` is the initial step).
+    pub adaptive: bool,
 }
 
 /// Every IMEX RK tableau, by name, in registry order.
 pub fn imex_tableaux() -> Vec<tableau::ImexTableau> {
-    vec![tableau::ars111(), tableau::ars222(), tableau::ars443()]
+    vec![
+        tableau::ars111(),
+        tableau::ars222(),
+        tableau::ars443(),
+        tableau::ark436l2sa(),
+    ]
 }
 
 /// The IMEX RK tableau named `name`, checked.
@@ -51,13 +68,43 @@ pub fn registry() -> Vec<SchemeInfo> {
         name: "paper",
         order: 1,
         family: Family::Paper,
+        adaptive: false,
     }];
     v.extend(imex_tableaux().into_iter().map(|t| SchemeInfo {
         name: t.name,
         order: t.order,
         family: Family::ImexRk,
+        adaptive: t.embedded_order.is_some(),
     }));
+    v.extend(multistep::tables().into_iter().map(|t| SchemeInfo {
+        name: t.name,
+        order: t.order,
+        family: Family::Multistep,
+        adaptive: false,
+    }));
+    v.push(SchemeInfo {
+        name: ETDRK4,
+        order: 4,
+        family: Family::Exponential,
+        adaptive: false,
+    });
     v
+}
+
+/// Registry name of the exponential integrator.
+pub const ETDRK4: &str = "etdrk4";
+
+/// The registry entry named `name`.
+pub fn info(name: &str) -> Option<SchemeInfo> {
+    registry().into_iter().find(|s| s.name == name)
+}
+
+/// The SBDF table named `name`, checked.
+pub fn multistep_table(name: &str) -> Option<Result<multistep::MultistepTable>> {
+    multistep::tables()
+        .into_iter()
+        .find(|t| t.name == name)
+        .map(|t| t.checked())
 }
 
 /// Names of all schemes, comma separated (for error messages and help).
@@ -76,8 +123,12 @@ pub const DEFAULT_SCHEME: &str = "ars443";
 pub enum Stepper {
     /// The paper's scheme.
     Paper(paper::PaperScheme),
-    /// An IMEX Runge–Kutta scheme.
+    /// An IMEX Runge–Kutta scheme (an embedded pair run at a fixed step).
     ImexRk(Box<imex_rk::ImexRk>),
+    /// An SBDF scheme (keeps a history: one stepper per trajectory).
+    Multistep(Box<multistep::Multistep>),
+    /// ETDRK4.
+    Exponential(Box<etd::Etdrk4>),
 }
 
 impl Stepper {
@@ -92,6 +143,14 @@ impl Stepper {
         }
         if name == "paper" {
             return Ok(Stepper::Paper(paper::PaperScheme::new(model, dt)?));
+        }
+        if name == ETDRK4 {
+            return Ok(Stepper::Exponential(Box::new(etd::Etdrk4::new(model, dt)?)));
+        }
+        if let Some(t) = multistep_table(name) {
+            return Ok(Stepper::Multistep(Box::new(multistep::Multistep::new(
+                model, t?, dt,
+            )?)));
         }
         match imex_tableau(name) {
             Some(t) => {
@@ -112,6 +171,14 @@ impl Stepper {
                 p.step(model, state)
             }
             Stepper::ImexRk(s) => s.step(model, state, dt),
+            Stepper::Multistep(s) => {
+                debug_assert_eq!(s.dt(), dt);
+                s.step(model, state)
+            }
+            Stepper::Exponential(s) => {
+                debug_assert_eq!(s.dt(), dt);
+                s.step(model, state)
+            }
         }
     }
 
@@ -120,6 +187,8 @@ impl Stepper {
         match self {
             Stepper::Paper(p) => p.steps(),
             Stepper::ImexRk(s) => s.rhs_evals(),
+            Stepper::Multistep(s) => s.rhs_evals(),
+            Stepper::Exponential(s) => s.rhs_evals(),
         }
     }
 }

@@ -95,6 +95,20 @@ impl ImexTableau {
                 return Err(fail(format!("row {i} does not sum to c_{i}")));
             }
         }
+        match (&self.be_hat, &self.bi_hat, self.embedded_order) {
+            (None, None, None) => {}
+            (Some(e), Some(i), Some(_)) if e.len() == s && i.len() == s => {
+                let (se, si): (f64, f64) = (e.iter().sum(), i.iter().sum());
+                if (se - 1.0).abs() > 1e-12 || (si - 1.0).abs() > 1e-12 {
+                    return Err(fail("embedded weights do not sum to one".into()));
+                }
+            }
+            _ => {
+                return Err(fail(
+                    "embedded weights need both parts, the stage count and an order".into(),
+                ))
+            }
+        }
         let sb: f64 = self.be.iter().sum();
         let sbi: f64 = self.bi.iter().sum();
         if (sb - 1.0).abs() > 1e-12 || (sbi - 1.0).abs() > 1e-12 {
@@ -174,5 +188,69 @@ pub fn ars443() -> ImexTableau {
         be_hat: None,
         bi_hat: None,
         embedded_order: None,
+    }
+}
+
+/// ARK4(3)6L[2]SA: Kennedy & Carpenter, "Additive Runge–Kutta schemes for
+/// convection–diffusion–reaction equations", Appl. Numer. Math. 44 (2003)
+/// 139–181, Table 4 (ERK) and Table 5 (ESDIRK), with the embedded third-order
+/// weights `b̂` of §4.1 (shared by both parts). Six stages, explicit first
+/// stage (`c_1 = 0`, `aI_11 = 0`), constant implicit diagonal `1/4`
+/// (one factorisation per step size), L-stable and stiffly accurate in its
+/// implicit part (last implicit row = `b`); the explicit part is not (its
+/// last stage is evaluated). The same rationals as SUNDIALS ARKode's
+/// `ARKODE_ARK436L2SA_{ERK,DIRK}_6_3_4`.
+pub fn ark436l2sa() -> ImexTableau {
+    let b = vec![
+        82889.0 / 524892.0,
+        0.0,
+        15625.0 / 83664.0,
+        69875.0 / 102672.0,
+        -2260.0 / 8211.0,
+        0.25,
+    ];
+    let b_hat = vec![
+        4586570599.0 / 29645900160.0,
+        0.0,
+        178811875.0 / 945068544.0,
+        814220225.0 / 1159782912.0,
+        -3700637.0 / 11593932.0,
+        61727.0 / 225920.0,
+    ];
+    ImexTableau {
+        name: "ark436l2sa",
+        order: 4,
+        source: "Kennedy & Carpenter (2003) ARK4(3)6L[2]SA, Tables 4-5",
+        stages: 6,
+        c: vec![0.0, 0.5, 83.0 / 250.0, 31.0 / 50.0, 17.0 / 20.0, 1.0],
+        #[rustfmt::skip]
+        ae: vec![
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.5, 0.0, 0.0, 0.0, 0.0, 0.0,
+            13861.0 / 62500.0, 6889.0 / 62500.0, 0.0, 0.0, 0.0, 0.0,
+            -116923316275.0 / 2393684061468.0, -2731218467317.0 / 15368042101831.0,
+            9408046702089.0 / 11113171139209.0, 0.0, 0.0, 0.0,
+            -451086348788.0 / 2902428689909.0, -2682348792572.0 / 7519795681897.0,
+            12662868775082.0 / 11960479115383.0, 3355817975965.0 / 11060851509271.0, 0.0, 0.0,
+            647845179188.0 / 3216320057751.0, 73281519250.0 / 8382639484533.0,
+            552539513391.0 / 3454668386233.0, 3354512671639.0 / 8306763924573.0,
+            4040.0 / 17871.0, 0.0,
+        ],
+        #[rustfmt::skip]
+        ai: vec![
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.25, 0.25, 0.0, 0.0, 0.0, 0.0,
+            8611.0 / 62500.0, -1743.0 / 31250.0, 0.25, 0.0, 0.0, 0.0,
+            5012029.0 / 34652500.0, -654441.0 / 2922500.0, 174375.0 / 388108.0, 0.25, 0.0, 0.0,
+            15267082809.0 / 155376265600.0, -71443401.0 / 120774400.0,
+            730878875.0 / 902184768.0, 2285395.0 / 8070912.0, 0.25, 0.0,
+            82889.0 / 524892.0, 0.0, 15625.0 / 83664.0, 69875.0 / 102672.0,
+            -2260.0 / 8211.0, 0.25,
+        ],
+        be: b.clone(),
+        bi: b,
+        be_hat: Some(b_hat.clone()),
+        bi_hat: Some(b_hat),
+        embedded_order: Some(3),
     }
 }
