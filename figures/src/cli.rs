@@ -29,20 +29,66 @@ enum Command {
     Simulate(SimulateArgs),
     /// Linear stability of the homogeneous steady state.
     Stability(StabilityArgs),
-    /// Build one figure target (e.g. `fig1`).
+    /// Build one figure target (fig1, fig2, fig4, fig5, appendix_b, report).
     Figure {
         /// Target id.
         id: String,
-        /// Re-run even if cached.
-        #[arg(long)]
-        force: bool,
+        #[command(flatten)]
+        opts: TargetOpts,
     },
-    /// Build every figure target.
+    /// Build every figure target, then the report, and print one table.
     Figures {
-        /// Re-run even if cached.
+        #[command(flatten)]
+        opts: TargetOpts,
+    },
+    /// Work-precision benchmark of every time scheme (writes
+    /// data/bench/work_precision.parquet, data/bench/summary.json and
+    /// paper/figures/work_precision.{png,svg}).
+    Bench {
+        /// Reduced set for CI (< 60 s).
+        #[arg(long)]
+        quick: bool,
+        /// One directory for every output (default: data/bench and paper/figures).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Accepted for uniformity with the figure targets; the bench always runs.
         #[arg(long)]
         force: bool,
+        /// Accepted for uniformity; the bench runs sequentially (it measures time).
+        #[arg(long)]
+        jobs: Option<u16>,
+        /// Accepted for uniformity; progress always goes to stderr.
+        #[arg(short, long)]
+        verbose: bool,
     },
+}
+
+/// Flags shared by `figure` and `figures`.
+#[derive(clap::Args, Debug)]
+struct TargetOpts {
+    /// Re-run every simulation even if it is in the cache.
+    #[arg(long)]
+    force: bool,
+    /// Worker threads for the independent runs of a target (each run is
+    /// sequential; the count changes no number).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
+    jobs: u16,
+    /// Print cache decisions and every file written.
+    #[arg(short, long)]
+    verbose: bool,
+    /// fig3 only: run one share `I/N` of the sweep (`0 <= I < N`); with `N`
+    /// alone, `I` is read from `SLURM_ARRAY_TASK_ID`.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// fig3 only: merge the `N` shard files into the full result.
+    #[arg(long, value_name = "N")]
+    merge: Option<usize>,
+}
+
+impl TargetOpts {
+    fn ctx(&self) -> crate::figs::common::Ctx {
+        crate::figs::common::Ctx::new(self.force, self.jobs as usize, self.verbose)
+    }
 }
 
 #[derive(clap::Args, Debug)]
@@ -124,8 +170,22 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate_cmd(a),
         Command::Stability(a) => stability_cmd(a),
-        Command::Figure { id, force } => crate::targets::run_target(&id, force),
-        Command::Figures { force } => crate::targets::run_all(force),
+        Command::Figure { id, opts } if opts.shard.is_some() || opts.merge.is_some() => {
+            if id != crate::figs::fig3::ID {
+                Err(FigError::Other(format!(
+                    "--shard / --merge apply to fig3 only, not `{id}`"
+                )))
+            } else {
+                crate::figs::fig3::cli(&opts.ctx(), opts.shard.as_deref(), opts.merge).map(|o| {
+                    for p in &o.paths {
+                        println!("wrote {}", p.display());
+                    }
+                })
+            }
+        }
+        Command::Figure { id, opts } => crate::targets::run_target(&id, &opts.ctx()),
+        Command::Figures { opts } => crate::targets::run_all(&opts.ctx()),
+        Command::Bench { quick, out, .. } => crate::bench::bench(quick, out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

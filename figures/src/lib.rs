@@ -3,6 +3,7 @@
 //! Figure pipeline infrastructure: deterministic Parquet/JSON [`io`] and
 //! PNG/SVG [`plot`]ting with a bundled font.
 
+pub mod bench;
 pub mod cli;
 pub mod figs;
 pub mod io;

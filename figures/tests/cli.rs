@@ -1,34 +1,16 @@
 //! The `porodrop` command line on bad input: one clear line naming what is
 //! wrong, exit code != 0, no panic, no output file left behind.
+//!
+//! These tests live in the `figures` package (not `tests/`) so that cargo
+//! builds the binary for them (`CARGO_BIN_EXE_porodrop`) with the same
+//! features as the rest of the build: no nested cargo invocation.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-/// The `porodrop` binary of this build profile, brought up to date once
-/// (a no-op when `cargo build` already built it).
+/// The `porodrop` binary, built by cargo for this package's integration tests.
 fn porodrop() -> PathBuf {
-    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
-    BUILT
-        .get_or_init(|| {
-            let exe = std::env::current_exe().unwrap();
-            let dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
-            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-            let ok = Command::new(cargo)
-                .args([
-                    "build",
-                    "--quiet",
-                    "-p",
-                    "porodrop-figures",
-                    "--bin",
-                    "porodrop",
-                ])
-                .status()
-                .unwrap()
-                .success();
-            assert!(ok, "could not build porodrop");
-            dir.join("porodrop")
-        })
-        .clone()
+    PathBuf::from(env!("CARGO_BIN_EXE_porodrop"))
 }
 
 fn run(args: &[&str]) -> Output {

@@ -23,9 +23,9 @@ targets:
 
 flags (figure targets, bench, report):
   --force                 recompute even if cached outputs are up to date
-  --quick                 reduced resolution / shorter runs
-  --jobs N, --jobs=N      worker threads
-  --out DIR, --out=DIR    output directory
+  --quick                 reduced set (bench only)
+  --jobs N, --jobs=N      worker threads across independent runs
+  --out DIR, --out=DIR    output directory (bench only)
   -v, --verbose           more output
   -- ARGS...              pass ARGS to porodrop verbatim
 
@@ -64,9 +64,18 @@ fn parse(args: &[String]) -> Result<Task, String> {
         t if FIGURES.contains(&t) => vec!["figure".into(), t.into()],
         t => return Err(format!("unknown target `{t}`")),
     };
+    // porodrop's figure targets take --force, --jobs N and -v only;
+    // --quick and --out are bench flags.
+    let bench = target == "bench";
     let mut it = rest.iter();
     while let Some(flag) = it.next() {
         let f = flag.as_str();
+        let bench_only = f == "--quick" || f == "--out" || f.starts_with("--out=");
+        if bench_only && !bench {
+            return Err(format!(
+                "flag `{f}` is not supported by target `{target}` (figure targets take --force, --jobs N, -v)"
+            ));
+        }
         match f {
             "--force" | "--quick" | "-v" | "--verbose" => base.push(f.into()),
             "--jobs" | "--out" => {
@@ -97,11 +106,20 @@ fn run(task: Task) -> Result<(), xshell::Error> {
     sh.change_dir(workspace_root());
     match task {
         Task::Help => println!("{USAGE}"),
-        Task::Porodrop(args) => cmd!(
-            sh,
-            "cargo run --quiet -p porodrop-figures --bin porodrop -- {args...}"
-        )
-        .run()?,
+        Task::Porodrop(args) => {
+            // Build exactly what `cargo test --workspace` builds (same
+            // feature unification), so figures and tests share one build:
+            // `cargo run -p porodrop-figures` alone would resolve features
+            // differently and compile polars a second time.
+            cmd!(sh, "cargo build --quiet --workspace --all-targets").run()?;
+            let target = std::env::var_os("CARGO_TARGET_DIR")
+                .map(PathBuf::from)
+                .unwrap_or_else(|| workspace_root().join("target"));
+            let exe = target
+                .join("debug")
+                .join(format!("porodrop{}", std::env::consts::EXE_SUFFIX));
+            cmd!(sh, "{exe} {args...}").run()?;
+        }
         Task::Check => {
             cmd!(sh, "cargo fmt --all -- --check").run()?;
             cmd!(sh, "cargo clippy --workspace --all-targets -- -D warnings").run()?;
@@ -146,8 +164,12 @@ mod tests {
         assert_eq!(p(&["figures", "--force"]), Ok(v(&["figures", "--force"])));
         assert_eq!(p(&["fig3"]), Ok(v(&["figure", "fig3"])));
         assert_eq!(
-            p(&["appendix_b", "--jobs", "2", "--out=x"]),
-            Ok(v(&["figure", "appendix_b", "--jobs", "2", "--out=x"]))
+            p(&["appendix_b", "--jobs", "2", "-v"]),
+            Ok(v(&["figure", "appendix_b", "--jobs", "2", "-v"]))
+        );
+        assert_eq!(
+            p(&["bench", "--quick", "--out=x"]),
+            Ok(v(&["bench", "--quick", "--out=x"]))
         );
         assert_eq!(p(&["bench", "--", "--raw"]), Ok(v(&["bench", "--raw"])));
         assert_eq!(p(&["report"]), Ok(v(&["figure", "report"])));
@@ -162,5 +184,8 @@ mod tests {
         assert!(p(&["fig1", "--release"]).is_err());
         assert!(p(&["fig1", "--jobs"]).is_err());
         assert!(p(&["check", "--force"]).is_err());
+        assert!(p(&["fig2", "--quick"]).is_err());
+        assert!(p(&["figures", "--out", "x"]).is_err());
+        assert!(p(&["report", "--out=x"]).is_err());
     }
 }

@@ -4,7 +4,8 @@
 
 use crate::io::{write_atomic, write_parquet_atomic};
 use polars::prelude::*;
-use solver::record::Record;
+use solver::diagnostics::Observables;
+use solver::record::{FieldSnapshot, Record};
 use solver::Scene;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -53,14 +54,90 @@ pub fn load_scene(name: &str) -> Result<Scene, FigError> {
     Scene::from_toml(&text).map_err(|e| FigError::Other(format!("{}: {e}", path.display())))
 }
 
-/// `data/<figure>/` under the workspace root.
-pub fn data_dir(figure: &str) -> PathBuf {
-    workspace_root().join("data").join(figure)
+/// Environment variable that moves the data root (default `<workspace>/data`).
+pub const DATA_DIR_ENV: &str = "PORODROP_DATA_DIR";
+
+/// Environment variable that moves the figure folder (default `<workspace>/paper/figures`).
+pub const FIGURE_DIR_ENV: &str = "PORODROP_FIGURE_DIR";
+
+/// Environment variable that moves the reproduction report (default `<workspace>/paper/REPRODUCTION.md`).
+pub const REPORT_ENV: &str = "PORODROP_REPORT";
+
+fn env_path(var: &str) -> Option<PathBuf> {
+    std::env::var_os(var)
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
 }
 
-/// `paper/figures/` under the workspace root.
+/// The data root: `$PORODROP_DATA_DIR` if set, else `<workspace>/data`.
+pub fn data_root() -> PathBuf {
+    env_path(DATA_DIR_ENV).unwrap_or_else(|| workspace_root().join("data"))
+}
+
+/// `<data root>/<figure>/`.
+pub fn data_dir(figure: &str) -> PathBuf {
+    data_root().join(figure)
+}
+
+/// `$PORODROP_FIGURE_DIR` if set, else `paper/figures/` under the workspace root.
 pub fn figure_dir() -> PathBuf {
-    workspace_root().join("paper").join("figures")
+    env_path(FIGURE_DIR_ENV).unwrap_or_else(|| workspace_root().join("paper").join("figures"))
+}
+
+/// `$PORODROP_REPORT` if set, else `paper/REPRODUCTION.md` under the workspace root.
+pub fn report_path() -> PathBuf {
+    env_path(REPORT_ENV).unwrap_or_else(|| workspace_root().join("paper").join("REPRODUCTION.md"))
+}
+
+/// How a target is run: from the command line (`--force`, `--jobs`, `-v`).
+#[derive(Debug, Clone)]
+pub struct Ctx {
+    /// The run cache (`<data root>/cache`).
+    pub cache: crate::figs::cache::Cache,
+    /// Re-run every simulation even if cached.
+    pub force: bool,
+    /// Worker threads for independent runs of one target (≥ 1).
+    pub jobs: usize,
+    /// Print cache decisions and files written.
+    pub verbose: bool,
+}
+
+impl Ctx {
+    /// The default context: cache under [`data_root`], one job.
+    pub fn new(force: bool, jobs: usize, verbose: bool) -> Self {
+        Ctx {
+            cache: crate::figs::cache::Cache::new(data_root().join("cache")),
+            force,
+            jobs: jobs.max(1),
+            verbose,
+        }
+    }
+}
+
+/// What a target reports back to `figures`: its key numbers, the runs it
+/// used (cache key and whether it was a hit) and the files it wrote.
+#[derive(Debug, Clone, Default)]
+pub struct Outcome {
+    /// Key numbers, as in `summary.json`.
+    pub numbers: BTreeMap<String, f64>,
+    /// `(cache key, hit)` of every run the target used.
+    pub runs: Vec<(String, bool)>,
+    /// Files written.
+    pub paths: Vec<PathBuf>,
+}
+
+impl Outcome {
+    /// Whether every run came from the cache (true for a target without runs).
+    pub fn all_hits(&self) -> bool {
+        self.runs.iter().all(|(_, h)| *h)
+    }
+}
+
+/// Times `t` at which `t >= t_a && t <= t_b`, and the index range of them.
+pub fn index_window(t: &[f64], t_a: f64, t_b: f64) -> std::ops::Range<usize> {
+    let a = t.iter().position(|&v| v >= t_a).unwrap_or(t.len());
+    let b = t.iter().rposition(|&v| v <= t_b).map_or(a, |i| i + 1);
+    a..b.max(a)
 }
 
 /// The git commit of the working tree, when known.
@@ -93,7 +170,11 @@ pub fn provenance(scene: &Scene, figure: &str) -> Vec<(String, String)> {
 
 /// The scalar time series of a record as a frame (unit-named columns).
 pub fn timeseries_frame(rec: &Record) -> Result<DataFrame, FigError> {
-    let s = &rec.series;
+    series_frame(&rec.series)
+}
+
+/// [`timeseries_frame`] of a slice of observables.
+pub fn series_frame(s: &[Observables]) -> Result<DataFrame, FigError> {
     let col = |name: &str, f: &dyn Fn(&solver::diagnostics::Observables) -> f64| {
         Column::new(name.into(), s.iter().map(f).collect::<Vec<f64>>())
     };
@@ -112,8 +193,16 @@ pub fn timeseries_frame(rec: &Record) -> Result<DataFrame, FigError> {
 
 /// The field snapshots of a record in long format: one row per (t, x).
 pub fn fields_frame(rec: &Record) -> Result<DataFrame, FigError> {
-    let m = rec.field_x_um.len();
-    let rows = rec.fields.len() * m;
+    snapshots_frame(&rec.field_x_um, &rec.fields)
+}
+
+/// [`fields_frame`] of snapshots on the grid `field_x_um` (µm).
+pub fn snapshots_frame(
+    field_x_um: &[f64],
+    fields: &[FieldSnapshot],
+) -> Result<DataFrame, FigError> {
+    let m = field_x_um.len();
+    let rows = fields.len() * m;
     let mut t = Vec::with_capacity(rows);
     let mut x = Vec::with_capacity(rows);
     let mut c = Vec::with_capacity(rows);
@@ -121,10 +210,10 @@ pub fn fields_frame(rec: &Record) -> Result<DataFrame, FigError> {
     let mut gel = Vec::with_capacity(rows);
     let mut w = Vec::with_capacity(rows);
     let mut dt = Vec::with_capacity(rows);
-    for f in &rec.fields {
+    for f in fields {
         for j in 0..m {
             t.push(f.t_s);
-            x.push(rec.field_x_um[j]);
+            x.push(field_x_um[j]);
             c.push(f.c[j]);
             u.push(f.u_um[j]);
             gel.push(f.gel_velocity_um_s[j]);

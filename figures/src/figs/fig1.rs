@@ -21,10 +21,12 @@
 //! Error estimate: the same scene at 1.5× the nodes and half the step; the
 //! absolute differences of every key number are written beside them.
 
+use super::cache::RunData;
 use super::common::*;
 use crate::plot::{save_png_svg, Colormap, Figure, HeatmapPanel, LinePanel, Series, DEFAULT_SIZE};
+use solver::diagnostics::Observables;
 use solver::diagnostics::{amplitude, first_reaching, max_abs, period};
-use solver::record::{simulate, Record};
+use solver::record::Record;
 use solver::stability::{critical_pe, Symmetry};
 use solver::Scene;
 use std::collections::BTreeMap;
@@ -37,7 +39,11 @@ pub const SATURATED_WINDOW_S: f64 = 2000.0;
 
 /// The key numbers of a Fig. 1 run.
 pub fn key_numbers(rec: &Record) -> Result<BTreeMap<String, f64>, FigError> {
-    let s = &rec.series;
+    key_numbers_of(&rec.series)
+}
+
+/// [`key_numbers`] of a sampled series of observables.
+pub fn key_numbers_of(s: &[Observables]) -> Result<BTreeMap<String, f64>, FigError> {
     let t: Vec<f64> = s.iter().map(|o| o.t_s).collect();
     let x: Vec<f64> = s.iter().map(|o| o.position_um).collect();
     let v: Vec<f64> = s.iter().map(|o| o.boundary_velocity_um_s).collect();
@@ -94,18 +100,31 @@ pub fn refined(scene: &Scene) -> Scene {
 pub struct Fig1 {
     /// The scene that was run.
     pub scene: Scene,
-    /// The run's record.
-    pub record: Record,
+    /// The run (from the cache or simulated now).
+    pub record: RunData,
     /// Key numbers.
     pub numbers: BTreeMap<String, f64>,
     /// `|value(refined) - value|` per key number.
     pub error_estimate: BTreeMap<String, f64>,
 }
 
-/// Run the Fig. 1 scene and its refinement and compute the key numbers.
-pub fn compute(scene: &Scene) -> Result<Fig1, FigError> {
-    let record = simulate(scene)?;
-    let mut numbers = key_numbers(&record)?;
+/// Run the Fig. 1 scene and its refinement (through the cache of `ctx`)
+/// and compute the key numbers. Returns the runs' `(key, hit)` too.
+pub fn compute(ctx: &Ctx, scene: &Scene) -> Result<(Fig1, Vec<(String, bool)>), FigError> {
+    let runs = ctx
+        .cache
+        .run_many(&[scene.clone(), refined(scene)], ctx.force, ctx.jobs)?;
+    let mut it = runs.into_iter();
+    let (main, fine_run) = match (it.next(), it.next()) {
+        (Some(a), Some(b)) => (a, b),
+        _ => return Err(FigError::Other("fig1: missing run".into())),
+    };
+    let keys = vec![
+        (main.key.clone(), main.hit),
+        (fine_run.key.clone(), fine_run.hit),
+    ];
+    let record = main.data;
+    let mut numbers = key_numbers_of(&record.series)?;
     // Linear stability of the HSS at the scene's parameters (the paper
     // quotes Pe_cr = 5.5 for γ = 1e-5 kg/s).
     for (sym, key) in [
@@ -118,17 +137,20 @@ pub fn compute(scene: &Scene) -> Result<Fig1, FigError> {
             numbers.insert(format!("onset_period_{key}_s"), per);
         }
     }
-    let fine = key_numbers(&simulate(&refined(scene))?)?;
+    let fine = key_numbers_of(&fine_run.data.series)?;
     let error_estimate = fine
         .iter()
         .map(|(k, v)| (k.clone(), (numbers[k] - v).abs()))
         .collect();
-    Ok(Fig1 {
-        scene: scene.clone(),
-        record,
-        numbers,
-        error_estimate,
-    })
+    Ok((
+        Fig1 {
+            scene: scene.clone(),
+            record,
+            numbers,
+            error_estimate,
+        },
+        keys,
+    ))
 }
 
 /// The summary written to `data/fig1/summary.json`.
@@ -145,7 +167,7 @@ pub fn summary(f: &Fig1) -> BTreeMap<String, serde_json::Value> {
         serde_json::json!({
             "scheme": f.scene.run.scheme, "n": f.scene.params.n, "dt_s": f.scene.run.dt_s,
             "reference_n": r.params.n, "reference_dt_s": r.run.dt_s,
-            "steps": f.record.stats.steps, "rhs_evals": f.record.stats.rhs_evals,
+            "steps": f.record.steps,
         }),
     );
     m
@@ -153,7 +175,7 @@ pub fn summary(f: &Fig1) -> BTreeMap<String, serde_json::Value> {
 
 /// Draw Fig. 1 from the record: position over time above the body-frame
 /// kymograph of `c`.
-pub fn plot(rec: &Record, stem: &std::path::Path) -> Result<(), FigError> {
+pub fn plot(rec: &RunData, stem: &std::path::Path) -> Result<(), FigError> {
     let t: Vec<f64> = rec.series.iter().map(|o| o.t_s).collect();
     let x: Vec<f64> = rec.series.iter().map(|o| o.position_um).collect();
     let top = LinePanel::new("time t (s)", "position X(0, t) (µm)")
@@ -184,28 +206,56 @@ pub fn plot(rec: &Record, stem: &std::path::Path) -> Result<(), FigError> {
     Ok(())
 }
 
-/// The whole target: simulate, write Parquet, plot, write the summary.
-/// Returns the paths written.
+/// The whole target: simulate (or read the cache), write Parquet, plot,
+/// write the summary.
+pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
+    let (f, runs) = run_with(ctx)?;
+    let paths = f.1;
+    let mut numbers = f.0.numbers.clone();
+    for (k, v) in &f.0.error_estimate {
+        numbers.insert(format!("error_estimate.{k}"), *v);
+    }
+    Ok(Outcome {
+        numbers,
+        runs,
+        paths,
+    })
+}
+
+/// [`build`] returning the computed figure and the paths written.
 pub fn run() -> Result<(Fig1, Vec<std::path::PathBuf>), FigError> {
+    run_with(&Ctx::new(false, 1, false)).map(|(f, _)| f)
+}
+
+#[allow(clippy::type_complexity)]
+fn run_with(ctx: &Ctx) -> Result<((Fig1, Vec<std::path::PathBuf>), Vec<(String, bool)>), FigError> {
     let scene = load_scene(ID)?;
-    let f = compute(&scene)?;
+    let (f, runs) = compute(ctx, &scene)?;
     let dir = data_dir(ID);
     let ts = dir.join("timeseries.parquet");
     let fields = dir.join("fields.parquet");
-    write_frame(&ts, &mut timeseries_frame(&f.record)?, &scene, ID)?;
-    write_frame(&fields, &mut fields_frame(&f.record)?, &scene, ID)?;
+    write_frame(&ts, &mut series_frame(&f.record.series)?, &scene, ID)?;
+    write_frame(
+        &fields,
+        &mut snapshots_frame(&f.record.field_x_um, &f.record.fields)?,
+        &scene,
+        ID,
+    )?;
     let stem = figure_dir().join(ID);
     plot(&f.record, &stem)?;
     let sum = dir.join("summary.json");
     write_summary(&sum, &summary(&f))?;
     Ok((
-        f,
-        vec![
-            ts,
-            fields,
-            stem.with_extension("png"),
-            stem.with_extension("svg"),
-            sum,
-        ],
+        (
+            f,
+            vec![
+                ts,
+                fields,
+                stem.with_extension("png"),
+                stem.with_extension("svg"),
+                sum,
+            ],
+        ),
+        runs,
     ))
 }

@@ -1,9 +1,19 @@
 //! One module per paper figure. Each owns its scene (a committed TOML in
 //! `figures/scenes/`), turns the solver's record into Parquet, computes its
-//! key numbers and draws itself.
+//! key numbers and draws itself. Runs go through the content-addressed
+//! [`cache`], so targets with equal scenes share one run (Fig. 2, Fig. 5 and
+//! Appendix B all use Fig. 1's scene). [`report`] writes
+//! `paper/REPRODUCTION.md` from the summaries and `paper/claims.toml`.
 
+pub mod appendix_b;
+pub mod cache;
 pub mod common;
 pub mod fig1;
+pub mod fig2;
+pub mod fig3;
+pub mod fig4;
+pub mod fig5;
+pub mod report;
 
 /// A figure target of the registry.
 pub struct FigureTarget {
@@ -14,7 +24,30 @@ pub struct FigureTarget {
 }
 
 /// Every figure target, in the order `cargo xtask figures` runs them.
-pub const FIGURES: &[FigureTarget] = &[FigureTarget {
-    id: fig1::ID,
-    caption: "Regular oscillations of the droplet's position with antisymmetric regulator oscillations (Pe 6, γ 1e-5 kg/s)",
-}];
+/// (`report` is not a figure: `figures` writes it after all of these.)
+pub const FIGURES: &[FigureTarget] = &[
+    FigureTarget {
+        id: fig1::ID,
+        caption: "Regular oscillations of the droplet's position with antisymmetric regulator oscillations (Pe 6, γ 1e-5 kg/s)",
+    },
+    FigureTarget {
+        id: fig2::ID,
+        caption: "Snapshots of the symmetric and antisymmetric regulator oscillations of Fig. 1's run",
+    },
+    FigureTarget {
+        id: fig3::ID,
+        caption: "Phase diagram over substrate friction γ and Pe: mode of motion (HSS, non-moving, regular, irregular) and mean speed, with Pe_cr(γ)",
+    },
+    FigureTarget {
+        id: fig4::ID,
+        caption: "Irregular oscillations at Pe 9.5 (γ 1e-5 kg/s), with the position's power spectrum",
+    },
+    FigureTarget {
+        id: fig5::ID,
+        caption: "Gel velocity U(x, t) in the body frame (Fig. 1's run, saturated regime)",
+    },
+    FigureTarget {
+        id: appendix_b::ID,
+        caption: "Regulator in the body reference frame and in the lab frame (Fig. 1's run)",
+    },
+];

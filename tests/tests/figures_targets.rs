@@ -1,0 +1,280 @@
+//! End to end: every figure target except the phase diagram (fig1, fig2,
+//! fig4, fig5, appendix_b) and the report, built once into a temporary data
+//! root (about 30 s of simulation on one core). Then: each target's key
+//! numbers as insta snapshots (rounded to what they mean physically); a
+//! second build is all cache hits; every claim of `paper/claims.toml` whose
+//! target is registered is answered by a key of its summary; every Parquet
+//! file written has the provenance metadata and only columns documented in
+//! `data/README.md`; the report lists every claim.
+
+use figures::figs::common::{Ctx, Outcome, DATA_DIR_ENV, FIGURE_DIR_ENV, REPORT_ENV};
+use figures::figs::{report, FIGURES};
+use figures::io::read_parquet;
+use figures::targets::build_target;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+/// Targets built here (fig3 has its own tests: its sweep is long).
+const BUILT: [&str; 5] = ["fig1", "fig2", "fig4", "fig5", "appendix_b"];
+
+struct Built {
+    root: PathBuf,
+    first: BTreeMap<String, Outcome>,
+    second: BTreeMap<String, Outcome>,
+    _dir: tempfile::TempDir,
+}
+
+fn built() -> &'static Built {
+    static B: OnceLock<Built> = OnceLock::new();
+    B.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path().to_path_buf();
+        // Set once, before any target runs, in this test binary only.
+        std::env::set_var(DATA_DIR_ENV, root.join("data"));
+        std::env::set_var(FIGURE_DIR_ENV, root.join("figures"));
+        std::env::set_var(REPORT_ENV, root.join("REPRODUCTION.md"));
+        let ctx = Ctx::new(false, 2, false);
+        let run = |ctx: &Ctx| {
+            BUILT
+                .iter()
+                .map(|id| (id.to_string(), build_target(id, ctx).unwrap()))
+                .collect::<BTreeMap<_, _>>()
+        };
+        let first = run(&ctx);
+        let second = run(&ctx);
+        build_target("report", &ctx).unwrap();
+        Built {
+            root,
+            first,
+            second,
+            _dir: dir,
+        }
+    })
+}
+
+fn r(v: f64, step: f64) -> f64 {
+    (v / step).round() * step
+}
+
+#[test]
+fn second_build_is_all_cache_hits_with_equal_numbers() {
+    let b = built();
+    for id in BUILT {
+        assert!(!b.first[id].runs.is_empty(), "{id} used no run");
+        assert!(b.second[id].all_hits(), "{id}: {:?}", b.second[id].runs);
+        assert_eq!(b.first[id].numbers, b.second[id].numbers, "{id}");
+    }
+    // fig1 simulates; fig2, fig5 and appendix_b reuse its run.
+    assert!(!b.first["fig1"].all_hits());
+    let k1 = &b.first["fig1"].runs[0].0;
+    for id in ["fig2", "fig5", "appendix_b"] {
+        assert!(b.first[id].all_hits(), "{id} re-simulated Fig. 1's run");
+        assert_eq!(&b.first[id].runs[0].0, k1);
+    }
+}
+
+#[test]
+fn fig2_key_numbers() {
+    let n = &built().first["fig2"].numbers;
+    assert!(n["symmetric_phase_max_speed_um_s"] < 0.05);
+    let text = format!(
+        "symmetric_period_s: {:.1}\nantisymmetric_period_s: {:.1}\nmax_droplet_speed_um_s: {:.2}\n\
+         symmetric_snapshot_max_w_um_s: {:.1}\nantisymmetric_snapshot_max_w_um_s: {:.1}\n\
+         t_symmetric_centre_high_s: {:.0}\nt_antisymmetric_left_high_s: {:.0}\n",
+        n["symmetric_period_s"],
+        n["antisymmetric_period_s"],
+        n["max_droplet_speed_um_s"],
+        n["symmetric_snapshot_max_w_um_s"],
+        n["antisymmetric_snapshot_max_w_um_s"],
+        n["t_symmetric_centre_high_s"],
+        n["t_antisymmetric_left_high_s"],
+    );
+    insta::assert_snapshot!("fig2_key_numbers", text);
+}
+
+#[test]
+fn fig4_key_numbers() {
+    let n = &built().first["fig4"].numbers;
+    // The unperturbed Lyapunov continuation retraces the main run exactly.
+    assert_eq!(n["continuation_retrace_um"], 0.0);
+    // Chaotic: individual trajectories are not robust, so only statistics
+    // and classes are snapshotted, coarsely.
+    let text = format!(
+        "mean_speed_um_s: {:.1}\nirregular (K >= 5): {}\nregular_excited_modes_k: {}\n\
+         regular_mean_speed_um_s: {:.2}\nlyapunov_positive: {}\nlyapunov_per_s (1 digit): {:.0e}\n",
+        n["mean_speed_um_s"],
+        n["excited_modes_k"] >= 5.0,
+        n["regular_excited_modes_k"],
+        n["regular_mean_speed_um_s"],
+        n.get("lyapunov_per_s").is_some_and(|l| *l > 0.0),
+        n.get("lyapunov_per_s").copied().unwrap_or(f64::NAN),
+    );
+    insta::assert_snapshot!("fig4_key_numbers", text);
+}
+
+#[test]
+fn fig5_key_numbers() {
+    let n = &built().first["fig5"].numbers;
+    assert!(n["net_velocity_um_s"].abs() < 1e-3);
+    assert!(n["mean_gel_velocity_um_s"].abs() < 1e-2);
+    let text = format!(
+        "gel_velocity_period_s: {:.1}\ngel_velocity_period_centre_s: {:.1}\n\
+         centre_to_boundary_rms_ratio: {:.2}\ncentre_boundary_correlation: {:.2}\n\
+         max_abs_gel_velocity_um_s: {:.2}\n",
+        n["gel_velocity_period_s"],
+        n["gel_velocity_period_centre_s"],
+        n["centre_to_boundary_rms_ratio"],
+        n["centre_boundary_correlation"],
+        n["max_abs_gel_velocity_um_s"],
+    );
+    insta::assert_snapshot!("fig5_key_numbers", text);
+}
+
+#[test]
+fn appendix_b_key_numbers() {
+    let n = &built().first["appendix_b"].numbers;
+    let text = format!(
+        "period_s: {:.1}\nlab_extent_um: {:.0}\nmin_dX_dx: {:.1}\nfolded_fraction: {:.2}\n\
+         moves_towards_high_c_fraction: {:.2}\n",
+        n["period_s"],
+        r(n["lab_extent_um"], 1.0),
+        n["min_dX_dx"],
+        n["folded_fraction"],
+        n["moves_towards_high_c_fraction"],
+    );
+    insta::assert_snapshot!("appendix_b_key_numbers", text);
+}
+
+#[test]
+fn every_claim_of_a_built_target_is_answered() {
+    let b = built();
+    let claims = report::load_claims().unwrap();
+    let registered: Vec<&str> = FIGURES.iter().map(|f| f.id).collect();
+    let mut checked = 0;
+    for c in &claims.claim {
+        assert!(
+            registered.contains(&c.target.as_str()),
+            "claim {} names unknown target {}",
+            c.id,
+            c.target
+        );
+        if !BUILT.contains(&c.target.as_str()) {
+            continue;
+        }
+        let s = report::read_summary(&b.root.join("data"), &c.summary)
+            .unwrap_or_else(|| panic!("claim {}: no summary {}", c.id, c.summary));
+        assert!(
+            report::lookup(&s, &c.key).is_some(),
+            "claim {}: key {} missing from {}",
+            c.id,
+            c.key,
+            c.summary
+        );
+        checked += 1;
+    }
+    assert!(checked >= 15, "only {checked} claims checked");
+    let text = std::fs::read_to_string(b.root.join("REPRODUCTION.md")).unwrap();
+    for c in &claims.claim {
+        assert!(
+            text.contains(&format!("`{}`", c.id)),
+            "report lacks {}",
+            c.id
+        );
+    }
+}
+
+fn documented_columns() -> Vec<String> {
+    let readme = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/README.md"),
+    )
+    .unwrap();
+    readme
+        .lines()
+        .filter_map(|l| l.strip_prefix("- `"))
+        .filter_map(|l| l.split('`').next())
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn parquet_files_have_documented_schema_and_provenance() {
+    let b = built();
+    let documented = documented_columns();
+    let mut files = Vec::new();
+    let mut stack = vec![b.root.join("data")];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "parquet") {
+                files.push(p);
+            }
+        }
+    }
+    assert!(files.len() >= 12, "{files:?}");
+    for f in &files {
+        let (df, meta) = read_parquet(f).unwrap();
+        for key in [
+            "porodrop.figure",
+            "porodrop.version",
+            "porodrop.git_commit",
+            "porodrop.scene_toml",
+        ] {
+            assert!(
+                meta.iter().any(|(k, _)| k == key),
+                "{}: no {key}",
+                f.display()
+            );
+        }
+        let scene = &meta
+            .iter()
+            .find(|(k, _)| k == "porodrop.scene_toml")
+            .unwrap()
+            .1;
+        solver::Scene::from_toml(scene).unwrap();
+        for name in df.get_column_names() {
+            assert!(
+                documented.iter().any(|d| d == name.as_str()),
+                "{}: column `{name}` is not documented in data/README.md",
+                f.display()
+            );
+        }
+    }
+    // One explicit schema: Fig. 2's snapshots.
+    let (df, _) = read_parquet(&b.root.join("data/fig2/snapshots.parquet")).unwrap();
+    let names: Vec<String> = df
+        .get_column_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "panel",
+            "t_s",
+            "x_um",
+            "c",
+            "tension_gradient_kg_um2_s2",
+            "w_um_s",
+            "droplet_velocity_um_s"
+        ]
+    );
+    assert_eq!(df.height(), 4 * 64);
+}
+
+#[test]
+fn every_figure_has_its_images() {
+    let b = built();
+    for id in BUILT {
+        for ext in ["png", "svg"] {
+            let p = b.root.join("figures").join(format!("{id}.{ext}"));
+            assert!(
+                p.metadata().map(|m| m.len() > 1000).unwrap_or(false),
+                "{}",
+                p.display()
+            );
+        }
+    }
+}
