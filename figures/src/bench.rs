@@ -9,10 +9,11 @@
 //! - `antisymmetric`: `[3000, 3500] s` from the saturated state at
 //!   `t = 3000 s` of the Fig. 1 run, recomputed here by the first reference
 //!   and interpolated (barycentric, spectrally accurate) to each grid;
-//! - `irregular`: Pe = 9.5, `[1000, 1150] s` from a state at `t = 1000 s`
+//! - `irregular`: Pe = 9.5, `[1000, 1020] s` from a state at `t = 1000 s`
 //!   (ark436l2sa N 48, rtol 1e-6: it only has to lie on the attractor);
-//!   shorter than the Lyapunov time, which is measured
-//!   (`lyapunov_time_s` in the summary);
+//!   20 s is shorter than the Lyapunov time, which is measured
+//!   (`lyapunov_time_s` in the summary: 26.5 s in the full bench), so the
+//!   errors there measure accuracy, not chaotic amplification;
 //! - `paper_window`: the first 100 s of `antisymmetric`. The paper scheme at
 //!   its own settings (N 120, dt 1e-3 s, ~0.6 ms a step) is run there only,
 //!   once, and every other setting is run on the same window for the
@@ -42,6 +43,10 @@ use solver::driver::{run, RunConfig, RunStats};
 use solver::{Model, Params, Scene, State};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// Length of the irregular (Pe 9.5) window (s): shorter than the measured
+/// Lyapunov time (26.5 s), so that errors measure accuracy, not chaos.
+pub const IRREGULAR_WINDOW_S: f64 = 20.0;
 
 /// One scheme setting: a fixed step or (adaptive) a tolerance.
 #[derive(Debug, Clone)]
@@ -372,7 +377,7 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
             params: pe95.clone(),
             start: Some(irregular_start),
             t0: 1000.0,
-            len: if quick { 50.0 } else { 150.0 },
+            len: IRREGULAR_WINDOW_S,
             period_of: None,
         },
         Window {
@@ -634,7 +639,7 @@ fn defaults(rows: &[Row], best_4000: Option<&Setting>) -> serde_json::Value {
         "fig3".into(),
         serde_json::json!({
             "recommended": "the fastest_irregular setting for Pe beyond the regular range, the regular one below",
-            "reason": "a phase diagram needs the class and mean speed only; error 1e-4 over a window shorter than the Lyapunov time",
+            "reason": "a phase diagram needs the class and mean speed only (error 1e-4 over the irregular window, shorter than the Lyapunov time). The sweep itself uses ars443 (N 48, dt 0.1 s; N 64, dt 0.05 s for Pe > 10): sbdf4 at those steps blew up in 125 of 212 simulated cells, and the adaptive pair needs steps of ~0.007 s in the irregular cells at rtol 1e-6 (20x slower than ars443 at dt 0.1)",
         }),
     );
     serde_json::Value::Object(out)

@@ -101,8 +101,14 @@ pub struct Cached {
 
 /// The cache key of a scene (see the module docs).
 pub fn cache_key(scene: &Scene) -> String {
+    scene_hash(b"porodrop run cache v1\n", scene)
+}
+
+/// sha256 (hex) of `tag`, the solver version and revision, and the scene's
+/// canonical TOML: the key of every cached run (`tag` names the cache).
+pub fn scene_hash(tag: &[u8], scene: &Scene) -> String {
     let mut h = Sha256::new();
-    h.update(b"porodrop run cache v1\n");
+    h.update(tag);
     h.update(
         format!(
             "solver {} revision {}\n",

@@ -245,6 +245,14 @@ pub fn write_frame(
     Ok(())
 }
 
+/// A figure's key numbers as the start of its `summary.json` map.
+pub fn summary_of(numbers: &BTreeMap<String, f64>) -> BTreeMap<String, serde_json::Value> {
+    numbers
+        .iter()
+        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+        .collect()
+}
+
 /// Write `summary.json` (sorted keys, so the bytes are deterministic).
 pub fn write_summary(
     path: &Path,

@@ -155,11 +155,7 @@ pub fn compute(ctx: &Ctx, scene: &Scene) -> Result<(Fig1, Vec<(String, bool)>), 
 
 /// The summary written to `data/fig1/summary.json`.
 pub fn summary(f: &Fig1) -> BTreeMap<String, serde_json::Value> {
-    let mut m: BTreeMap<String, serde_json::Value> = f
-        .numbers
-        .iter()
-        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
-        .collect();
+    let mut m = summary_of(&f.numbers);
     m.insert("error_estimate".into(), serde_json::json!(f.error_estimate));
     let r = refined(&f.scene);
     m.insert(

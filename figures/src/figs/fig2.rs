@@ -361,11 +361,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let (png, svg) = save_png_svg(&stem, (1500, 1050), &Plot { f: &f })
         .map_err(|e| FigError::Plot(e.to_string()))?;
     let sum = dir.join("summary.json");
-    let mut m: BTreeMap<String, serde_json::Value> = f
-        .numbers
-        .iter()
-        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
-        .collect();
+    let mut m = summary_of(&f.numbers);
     m.insert("scene".into(), serde_json::json!(fig1::ID));
     write_summary(&sum, &m)?;
     Ok(Outcome {

@@ -52,7 +52,6 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use polars::prelude::*;
 use rayon::prelude::*;
 use serde::Deserialize;
-use sha2::{Digest, Sha256};
 use solver::record::simulate;
 use solver::spectrum::{excited_modes_after, Criteria, Motion};
 use solver::stability::{critical_pe, modes, Symmetry};
@@ -368,18 +367,7 @@ impl Default for Options {
 
 /// The cache key of a cell scene (module docs).
 pub fn cell_key(scene: &Scene) -> String {
-    let mut h = Sha256::new();
-    h.update(b"porodrop fig3 cell v1\n");
-    h.update(
-        format!(
-            "solver {} revision {}\n",
-            solver::VERSION,
-            solver::SOLVER_REVISION
-        )
-        .as_bytes(),
-    );
-    h.update(scene.to_toml().as_bytes());
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    super::cache::scene_hash(b"porodrop fig3 cell v1\n", scene)
 }
 
 /// A simulated cell's series (or its failure).

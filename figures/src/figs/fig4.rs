@@ -464,11 +464,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let stem_sep = figure_dir().join(format!("{ID}_lyapunov"));
     plot_separation(&f, &stem_sep)?;
     let sum = dir.join("summary.json");
-    let mut m: BTreeMap<String, serde_json::Value> = f
-        .numbers
-        .iter()
-        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
-        .collect();
+    let mut m = summary_of(&f.numbers);
     m.insert(
         "definitions".into(),
         serde_json::json!({

@@ -199,10 +199,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let stem = figure_dir().join(ID);
     plot(&run.data, t_a, &stem)?;
     let sum = dir.join("summary.json");
-    let mut m: BTreeMap<String, serde_json::Value> = numbers
-        .iter()
-        .map(|(k, v)| (k.clone(), serde_json::json!(v)))
-        .collect();
+    let mut m = summary_of(&numbers);
     m.insert("scene".into(), serde_json::json!(fig1::ID));
     m.insert("plot_window_s".into(), serde_json::json!([t_a, t_end]));
     write_summary(&sum, &m)?;

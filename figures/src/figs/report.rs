@@ -279,14 +279,15 @@ pub fn render(claims: &Claims, root: &Path) -> String {
         };
         let _ = writeln!(
             out,
-            "| {} (`{}`) | {} | {} {} | {} | {} | {} |",
+            "| {} (`{}`) | {} | {} | {} | {} | {} |",
             c.statement.replace('|', "\\|"),
             c.id,
             c.quote,
-            c.paper_text(),
-            c.unit,
+            format!("{} {}", c.paper_text(), c.unit).trim_end(),
             j.ours
-                .map(|v| format!("{} {}", fmt_value(v), c.unit))
+                .map(|v| format!("{} {}", fmt_value(v), c.unit)
+                    .trim_end()
+                    .to_string())
                 .unwrap_or_else(|| "—".into()),
             j.deviation_text(),
             mark
@@ -335,11 +336,464 @@ pub fn render(claims: &Claims, root: &Path) -> String {
                     nums.join(", ")
                 );
             }
+            if f.id == "fig3" {
+                fig3_details(&mut out, &s);
+            }
         } else {
             let _ = writeln!(out, "(not built yet)\n");
         }
     }
+    bench_section(&mut out, root);
     out
+}
+
+/// A JSON value as short text: numbers by [`fmt_value`], strings bare,
+/// null / missing as "—".
+fn jtext(v: Option<&serde_json::Value>) -> String {
+    match v {
+        None | Some(serde_json::Value::Null) => "—".into(),
+        Some(serde_json::Value::Number(n)) => n.as_f64().map(fmt_value).unwrap_or_default(),
+        Some(serde_json::Value::String(s)) => s.clone(),
+        Some(serde_json::Value::Bool(b)) => b.to_string(),
+        Some(other) => other.to_string(),
+    }
+}
+
+/// Follow a dotted path into a JSON value.
+fn jget<'a>(v: &'a serde_json::Value, path: &str) -> Option<&'a serde_json::Value> {
+    path.split('.').try_fold(v, |cur, p| cur.get(p))
+}
+
+/// Fig. 3: definitions, class counts and robustness from its summary.
+fn fig3_details(out: &mut String, s: &serde_json::Value) {
+    let d = |k: &str| jtext(jget(s, &format!("definitions.{k}")));
+    let _ = writeln!(
+        out,
+        "**Definitions** (`definitions` in `data/fig3/summary.json`; \
+         `solver::spectrum::excited_modes`). Every cell whose HSS is linearly \
+         unstable is run for {} s; the transient rule discards the first {} of \
+         the run, so X(0,t) is analysed on the window from {} · t_end to t_end, \
+         sampled every {} s. *At rest* (K = 0) if half the peak-to-peak range of \
+         X(0,t) in the window is below {} µm. Otherwise the Hann-weighted mean is \
+         removed, the periodic Hann window applied and the one-sided power \
+         spectrum P_k taken by an exact DFT of the window (no padding); a bin is \
+         excited if P_k ≥ {} · max P (k ≥ 1); a *mode* is an excited local \
+         maximum, accepted from the strongest down and dropped if closer than {} \
+         bins to an accepted one; K is the number of modes, the dominant period \
+         that of the strongest mode. Classes: HSS (linearly stable, not \
+         simulated), non-moving (K = 0), regular (1 ≤ K ≤ 4), irregular \
+         (K ≥ 5), blew-up (run failed). Initial state: the HSS with symmetric \
+         and antisymmetric perturbations of amplitude {} and {} (seed {}).\n",
+        d("t_end_s"),
+        d("transient_fraction"),
+        d("transient_fraction"),
+        d("sample_s"),
+        d("criteria.rest_amplitude_um"),
+        d("criteria.relative_power_threshold"),
+        d("criteria.resolution_bins"),
+        d("initial.symmetric_amplitude"),
+        d("initial.antisymmetric_amplitude"),
+        d("initial.seed"),
+    );
+    if let Some(res) = jget(s, "definitions.resolution").and_then(|v| v.as_array()) {
+        let bands: Vec<String> = res
+            .iter()
+            .map(|b| {
+                format!(
+                    "Pe ≤ {}: N {}, dt {} s",
+                    jtext(b.get("pe_max")),
+                    jtext(b.get("n")),
+                    jtext(b.get("dt_s"))
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "Resolution by Pe band (first band that applies): {}.\n",
+            bands.join("; ")
+        );
+    }
+    let classes = ["HSS", "non-moving", "regular", "irregular", "blew-up"];
+    let _ = writeln!(
+        out,
+        "**Class counts.** The paper's range is γ = 1e-7 … 1e-2 kg/s; the rows \
+         at γ < 1e-7 (0, 1e-9, 1e-8 kg/s) are *beyond the paper*, which stopped \
+         at 1e-7 because its equations lose full rank there; the reduced \
+         formulation used here has no rank problem down to γ = 0.\n"
+    );
+    let _ = writeln!(
+        out,
+        "| cells | {} | total |\n|---|{}---|",
+        classes.join(" | "),
+        "---|".repeat(classes.len())
+    );
+    for (label, key) in [
+        ("paper range (1e-7 ≤ γ ≤ 1e-2)", "class_counts_paper_range"),
+        ("beyond the paper (γ < 1e-7)", "class_counts_beyond_paper"),
+    ] {
+        let Some(c) = s.get(key) else { continue };
+        let total: f64 = classes
+            .iter()
+            .filter_map(|k| c.get(*k).and_then(|v| v.as_f64()))
+            .sum();
+        let cols: Vec<String> = classes.iter().map(|k| jtext(c.get(*k))).collect();
+        let _ = writeln!(
+            out,
+            "| {label} | {} | {} |",
+            cols.join(" | "),
+            fmt_value(total)
+        );
+    }
+    let _ = writeln!(out);
+    let Some(rob) = s.get("robustness").and_then(|v| v.as_object()) else {
+        let _ = writeln!(out, "(no robustness study in the summary)\n");
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "**Robustness** (`robustness` in the summary): how many cells change \
+         class when one choice of the classification or the resolution changes, \
+         everything else as defined above.\n"
+    );
+    let _ = writeln!(
+        out,
+        "| variant | changed / simulated cells | cells that change (γ kg/s, Pe: from → to) |\n|---|---|---|"
+    );
+    for (k, v) in rob {
+        let what = match k.as_str() {
+            "threshold_x10" => "spectral threshold ×10 (1e-2)".to_string(),
+            "threshold_div10" => "spectral threshold ÷10 (1e-4)".to_string(),
+            "window_last_quarter" => {
+                "window: last quarter of the run (transient fraction 0.75)".to_string()
+            }
+            "window_last_three_quarters" => {
+                "window: last three quarters (transient fraction 0.25)".to_string()
+            }
+            "resolution_bins_1" => "mode separation 1 bin".to_string(),
+            "resolution_bins_4" => "mode separation 4 bins".to_string(),
+            "rest_amplitude_x10" => "rest amplitude ×10 (1e-2 µm)".to_string(),
+            "rest_amplitude_div10" => "rest amplitude ÷10 (1e-4 µm)".to_string(),
+            "resolution_refined" => format!(
+                "resolution: re-run with N + {}, dt × {} at γ = {} (largest change of the \
+                 mean speed {} µm/s)",
+                jtext(v.get("refined_n_add")),
+                jtext(v.get("refined_dt_factor")),
+                v.get("gamma_kg_s")
+                    .and_then(|g| g.as_array())
+                    .map(|g| g
+                        .iter()
+                        .map(|x| jtext(Some(x)))
+                        .collect::<Vec<_>>()
+                        .join(", "))
+                    .unwrap_or_else(|| "—".into()),
+                jtext(v.get("max_abs_mean_speed_change_um_s"))
+            ),
+            other => format!("`{other}`"),
+        };
+        let cells: Vec<String> = v
+            .get("cells")
+            .and_then(|c| c.as_array())
+            .map(|c| {
+                c.iter()
+                    .map(|x| {
+                        format!(
+                            "{}, {}: {} → {}",
+                            jtext(x.get("gamma_kg_s")),
+                            jtext(x.get("pe")),
+                            jtext(x.get("from")),
+                            jtext(x.get("to"))
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let _ = writeln!(
+            out,
+            "| {what} | {} / {} | {} |",
+            jtext(v.get("changed")),
+            jtext(v.get("of_simulated")),
+            if cells.is_empty() {
+                "—".to_string()
+            } else {
+                cells.join("; ")
+            }
+        );
+    }
+    let _ = writeln!(out);
+}
+
+/// A period with nine decimals (to show how the two references differ).
+fn period9(v: Option<&serde_json::Value>) -> String {
+    v.and_then(|x| x.as_f64())
+        .map(|x| format!("{x:.9}"))
+        .unwrap_or_else(|| "—".into())
+}
+
+/// "met" / "not met" / "not evaluated" for an optional boolean.
+fn met(v: Option<&serde_json::Value>) -> &'static str {
+    match v.and_then(|v| v.as_bool()) {
+        Some(true) => "**met**",
+        Some(false) => "**not met**",
+        None => "not evaluated",
+    }
+}
+
+/// Step or tolerance of a bench setting object.
+fn step_text(v: &serde_json::Value) -> String {
+    match v.get("rtol").and_then(|r| r.as_f64()) {
+        Some(r) => format!("rtol {}", fmt_value(r)),
+        None => format!("dt {} s", jtext(v.get("dt_s"))),
+    }
+}
+
+/// A bench setting as "scheme, N n, dt … s" from its fields, else its label.
+fn setting_text(v: &serde_json::Value) -> String {
+    match (v.get("scheme"), v.get("n")) {
+        (Some(sc), Some(n)) if !sc.is_null() && !n.is_null() => {
+            format!(
+                "{}, N {}, {}",
+                jtext(Some(sc)),
+                jtext(Some(n)),
+                step_text(v)
+            )
+        }
+        _ => jtext(v.get("setting")),
+    }
+}
+
+/// A speed-up factor: whole numbers from 100 up.
+fn speedup_text(v: Option<&serde_json::Value>) -> String {
+    match v.and_then(|x| x.as_f64()) {
+        Some(x) if x >= 100.0 => format!("{x:.0}×"),
+        Some(x) => format!("{}×", fmt_value(x)),
+        None => "—".into(),
+    }
+}
+
+/// "Speed against error" from `bench/summary.json`.
+fn bench_section(out: &mut String, root: &Path) {
+    let _ = writeln!(out, "## Speed against error\n");
+    let Some(s) = read_summary(root, "bench/summary.json") else {
+        let _ = writeln!(
+            out,
+            "(not run yet: `data/bench/summary.json` is missing; `porodrop bench` writes it)\n"
+        );
+        return;
+    };
+    let quick = s.get("quick").and_then(|v| v.as_bool()).unwrap_or(false);
+    if quick {
+        let _ = writeln!(
+            out,
+            "**Quick bench** (`--quick`: N 32/48, reference N 64 at rtol 1e-8, \
+             100 s windows, the paper scheme on 10 s, fewer settings): the numbers \
+             below are indicative only; the full bench replaces them.\n"
+        );
+    }
+    let _ = writeln!(out, "![work_precision](figures/work_precision.png)\n");
+    let _ = writeln!(
+        out,
+        "Data: `data/bench/summary.json` and `data/bench/work_precision.parquet` \
+         (every setting on every window); bench wall time {} s. Error against \
+         the reference = max(err_c, err_u_rel, err_pos_rel): the largest error in \
+         c and the relative error in u at the window's end, and the largest \
+         relative error of the position X(0,t) over the window's samples; wall \
+         time includes set-up (factorisations).\n",
+        jtext(s.get("bench_wall_s"))
+    );
+    let _ = writeln!(
+        out,
+        "| row | scheme, N, step / tolerance | window | error | wall time (s) | speed-up vs the paper scheme |\n\
+         |---|---|---|---|---|---|"
+    );
+    let window = jget(&s, "paper_own.window_s")
+        .and_then(|w| w.as_array())
+        .map(|w| format!("paper window {}–{} s", jtext(w.first()), jtext(w.get(1))))
+        .unwrap_or_else(|| "paper window".into());
+    match s.get("paper_own").filter(|v| !v.is_null()) {
+        Some(p) => {
+            let _ = writeln!(
+                out,
+                "| paper scheme at its own settings | paper (Appendix A), N {}, {} | {window} | {} | {} | 1 |",
+                jtext(p.get("n")),
+                step_text(p),
+                jtext(p.get("error")),
+                jtext(p.get("wall_s"))
+            );
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "| paper scheme at its own settings | — | — | not run | — | — |"
+            );
+        }
+    }
+    match s.get("fastest_at_paper_error").filter(|v| !v.is_null()) {
+        Some(f) => {
+            let _ = writeln!(
+                out,
+                "| fastest at equal or better error | {} | {window} | {} | {} | {} |",
+                setting_text(f),
+                jtext(f.get("error")),
+                jtext(f.get("wall_s")),
+                speedup_text(f.get("speedup"))
+            );
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "| fastest at equal or better error | none at or below the paper scheme's error | {window} | — | — | — |"
+            );
+        }
+    }
+    let defaults = s.get("defaults");
+    for (label, key, win) in [
+        (
+            "fastest at error ≤ 1e-6",
+            "fastest_antisymmetric_at_1e-6",
+            "antisymmetric",
+        ),
+        (
+            "fastest at error ≤ 1e-6",
+            "fastest_symmetric_at_1e-6",
+            "symmetric",
+        ),
+        (
+            "fastest at error ≤ 1e-4",
+            "fastest_irregular_at_1e-4",
+            "irregular",
+        ),
+    ] {
+        match defaults.and_then(|d| d.get(key)).filter(|v| !v.is_null()) {
+            Some(v) => {
+                let _ = writeln!(
+                    out,
+                    "| {label} | {} | {win} | {} | {} | — (other window) |",
+                    setting_text(v),
+                    jtext(v.get("error")),
+                    jtext(v.get("wall_s"))
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    out,
+                    "| {label} | no setting reached it | {win} | — | — | — |"
+                );
+            }
+        }
+    }
+    let _ = writeln!(out);
+
+    let _ = writeln!(out, "**Targets.**\n");
+    let _ = writeln!(out, "| target | measured | verdict |\n|---|---|---|");
+    let speedup = speedup_text(jget(&s, "fastest_at_paper_error.speedup"));
+    let _ = writeln!(
+        out,
+        "| ≥ 1000× faster than the paper scheme at its own settings (N 120, dt 1e-3 s) at equal or better error | speed-up {speedup} ({}: error {} against the paper scheme's {}) | {} |",
+        jtext(jget(&s, "fastest_at_paper_error.setting")),
+        jtext(jget(&s, "fastest_at_paper_error.error")),
+        jtext(jget(&s, "paper_own.error")),
+        met(s.get("target_1000x_met"))
+    );
+    let best = jget(&s, "fig1_4000s.best").filter(|v| !v.is_null());
+    let _ = writeln!(
+        out,
+        "| the 4000 s Fig. 1 scene at relative period error ≤ 1e-6 in ≤ 0.2 s | {} | {} |",
+        match best {
+            Some(b) => format!(
+                "{}: {} s at period error {}",
+                jtext(b.get("setting")),
+                jtext(b.get("wall_s")),
+                jtext(b.get("period_error_rel"))
+            ),
+            None => "no candidate reached period error ≤ 1e-6".into(),
+        },
+        met(jget(&s, "fig1_4000s.target_0_2s_met"))
+    );
+    let _ = writeln!(out);
+    if let Some(c) = jget(&s, "fig1_4000s.candidates").and_then(|v| v.as_array()) {
+        let _ = writeln!(
+            out,
+            "The 4000 s Fig. 1 candidates (relative error of the period of X(0,t) \
+             against the reference):\n\n\
+             | setting | period error | wall time (s) | steps | rhs evaluations |\n|---|---|---|---|---|"
+        );
+        for x in c {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} |",
+                jtext(x.get("setting")),
+                jtext(x.get("period_error_rel")),
+                jtext(x.get("wall_s")),
+                jtext(x.get("steps")),
+                jtext(x.get("rhs_evals"))
+            );
+        }
+        let _ = writeln!(out);
+    }
+
+    if let Some(r) = s.get("reference") {
+        let _ = writeln!(
+            out,
+            "**Reference** {} at N {}, rtol {}; its error is estimated against a \
+             second reference at N {}, rtol {} (the difference, per window). \
+             Period of the 4000 s Fig. 1 scene: {} s (second reference {} s).\n",
+            jtext(r.get("scheme")),
+            jtext(r.get("n")),
+            jtext(r.get("rtol")),
+            jtext(jget(r, "second.n")),
+            jtext(jget(r, "second.rtol")),
+            period9(r.get("fig1_4000s_period_s")),
+            period9(r.get("fig1_4000s_period_second_s"))
+        );
+        if let Some(w) = r
+            .get("error_estimate_per_window")
+            .and_then(|v| v.as_object())
+        {
+            let _ = writeln!(
+                out,
+                "| window | error | err_c | err_u_rel | err_pos_rel | err_period_rel |\n|---|---|---|---|---|---|"
+            );
+            for (name, e) in w {
+                let _ = writeln!(
+                    out,
+                    "| {name} | {} | {} | {} | {} | {} |",
+                    jtext(e.get("error")),
+                    jtext(e.get("err_c")),
+                    jtext(e.get("err_u_rel")),
+                    jtext(e.get("err_pos_rel")),
+                    jtext(e.get("err_period_rel"))
+                );
+            }
+            let _ = writeln!(out);
+        }
+    }
+    let _ = writeln!(
+        out,
+        "Largest Lyapunov exponent at the irregular state: {} 1/s (Lyapunov time \
+         {} s).\n",
+        jtext(s.get("lyapunov_exponent_per_s")),
+        jtext(s.get("lyapunov_time_s"))
+    );
+    if let Some(d) = defaults.and_then(|v| v.as_object()) {
+        let _ = writeln!(
+            out,
+            "**Chosen default scheme per figure** (`defaults` in the summary):\n\n\
+             | figure | recommended | reason |\n|---|---|---|"
+        );
+        for (k, v) in d {
+            if let Some(rec) = v.get("recommended") {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} |",
+                    k.replace("_fig", ", fig")
+                        .replace("_appendix", ", appendix"),
+                    jtext(Some(rec)),
+                    jtext(v.get("reason"))
+                );
+            }
+        }
+        let _ = writeln!(out);
+    }
 }
 
 fn anchor(id: &str) -> String {
