@@ -36,7 +36,9 @@
 
 use crate::figs::common::{figure_dir, workspace_root, FigError};
 use crate::io::{write_atomic, write_parquet_atomic};
-use crate::plot::{save_png_svg, Figure, LinePanel, LineStyle, Series, DEFAULT_SIZE, PALETTE};
+use crate::plot::{
+    save_png_svg, Figure, Legend, LinePanel, LineStyle, Series, DEFAULT_SIZE, PALETTE,
+};
 use polars::prelude::{Column, DataFrame};
 use solver::diagnostics::period;
 use solver::driver::{run, RunConfig, RunStats};
@@ -682,53 +684,84 @@ fn write_outputs(
         ),
     ];
     write_parquet_atomic(&data_dir.join("work_precision.parquet"), &mut df, &meta)?;
-    let mut fig = Figure::new().title("Work–precision (error vs wall time)");
-    for w in ["symmetric", "antisymmetric", "irregular", "paper_window"] {
+    let mut fig = Figure::new()
+        .title("Work–precision (solid: smallest N, dashed: larger N, dots: single runs)");
+    let mut schemes: Vec<&str> = rows.iter().map(|r| r.s.scheme).collect();
+    schemes.sort();
+    schemes.dedup();
+    for (p, w) in ["symmetric", "antisymmetric", "irregular", "paper_window"]
+        .into_iter()
+        .enumerate()
+    {
         let mut panel = LinePanel::new("wall time (s)", "error (max-norm, relative)")
             .title(w)
-            .log_log();
-        let mut schemes: Vec<&str> = rows.iter().map(|r| r.s.scheme).collect();
-        schemes.dedup();
-        schemes.sort();
-        schemes.dedup();
-        let ns = {
-            let mut v: Vec<usize> = rows.iter().map(|r| r.s.n).collect();
-            v.sort();
-            v.dedup();
-            v
-        };
+            .log_log()
+            .legend(if p == 0 {
+                Legend::LowerLeft
+            } else {
+                Legend::None
+            });
+        // Labelled series first, then the rest, so the legend lists one entry
+        // per scheme in registry order.
+        let (mut labelled, mut rest) = (Vec::new(), Vec::new());
         for (k, sc) in schemes.iter().enumerate() {
+            // The resolutions this scheme ran at in this window, smallest first.
+            let mut ns: Vec<usize> = rows
+                .iter()
+                .filter(|r| r.window == w && r.s.scheme == *sc)
+                .map(|r| r.s.n)
+                .collect();
+            ns.sort();
+            ns.dedup();
             for (j, &n) in ns.iter().enumerate() {
                 let mut pts: Vec<(f64, f64)> = rows
                     .iter()
                     .filter(|r| r.window == w && r.s.scheme == *sc && r.s.n == n)
                     .map(|r| (r.wall_s, r.error().max(1e-16)))
                     .collect();
-                if pts.is_empty() {
-                    continue;
-                }
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                let style = if j + 1 == ns.len() || n == 120 {
+                // One legend entry per scheme, in the first panel only.
+                let label = if p == 0 && j == 0 {
+                    format!(
+                        "{sc} (N {})",
+                        ns.iter()
+                            .map(|n| n.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                } else {
+                    String::new()
+                };
+                // A lone point (e.g. the paper scheme at N 120) needs a marker.
+                let style = if pts.len() == 1 {
+                    LineStyle::Markers
+                } else if j == 0 {
                     LineStyle::LineMarkers
                 } else {
-                    LineStyle::Markers
+                    LineStyle::Dashed
                 };
-                panel = panel.with(
-                    Series::new(
-                        format!("{sc} N{n}"),
-                        pts.iter().map(|p| p.0).collect(),
-                        pts.iter().map(|p| p.1).collect(),
-                    )
-                    .color(PALETTE[k % PALETTE.len()])
-                    .style(style),
-                );
+                let series = Series::new(
+                    label.clone(),
+                    pts.iter().map(|p| p.0).collect(),
+                    pts.iter().map(|p| p.1).collect(),
+                )
+                .color(PALETTE[k % PALETTE.len()])
+                .style(style);
+                if label.is_empty() {
+                    rest.push(series);
+                } else {
+                    labelled.push(series);
+                }
             }
+        }
+        for series in labelled.into_iter().chain(rest) {
+            panel = panel.with(series);
         }
         fig = fig.panel(panel, 1.0);
     }
     save_png_svg(
         &fig_dir.join("work_precision"),
-        (DEFAULT_SIZE.0, DEFAULT_SIZE.1 * 2),
+        (DEFAULT_SIZE.0 + 300, DEFAULT_SIZE.1 * 3),
         &fig,
     )
     .map_err(|e| FigError::Plot(e.to_string()))?;
