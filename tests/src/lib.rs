@@ -160,6 +160,21 @@ pub fn fixed(v: &[f64]) -> String {
     format!("[{}]", parts.join(", "))
 }
 
+/// The convergence-test problem shared by `solver_convergence*.rs`: N = 32,
+/// Pe = 7 (above both thresholds: the solution grows and becomes nonlinear,
+/// max|c - c0| ≈ 0.2 and max|u| ≈ 6.5 µm at 20 s), with a visible
+/// perturbation of both symmetry classes.
+pub fn convergence_setup() -> (Model, State) {
+    let model = model(32, 7.0, 1e-5);
+    let s0 = solver::initial::Perturbation {
+        symmetric_amplitude: 0.05,
+        antisymmetric_amplitude: 0.01,
+        seed: 1,
+    }
+    .state(&model);
+    (model, s0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,26 +1,12 @@
 //! Temporal convergence of every scheme on a smooth nonlinear solution at
 //! fixed N: observed orders from errors at dt, dt/2, dt/4.
 
-use porodrop_tests::{fixed, integrate, max_abs, max_diff, model, observed_orders, sci};
-use solver::initial::Perturbation;
+use porodrop_tests::convergence_setup as setup;
+use porodrop_tests::{fixed, integrate, max_abs, max_diff, observed_orders, sci};
 use solver::scheme::imex_tableaux;
 use solver::{Model, State};
 
 const T_END: f64 = 20.0;
-
-/// N = 32, Pe = 7 (above both thresholds: the solution grows and becomes
-/// nonlinear, max|c - c0| ≈ 0.2 and max|u| ≈ 6.5 µm at 20 s), visible
-/// perturbation of both symmetry classes.
-fn setup() -> (Model, State) {
-    let model = model(32, 7.0, 1e-5);
-    let s0 = Perturbation {
-        symmetric_amplitude: 0.05,
-        antisymmetric_amplitude: 0.01,
-        seed: 1,
-    }
-    .state(&model);
-    (model, s0)
-}
 
 /// Reference: ars443 at dt = 0.05/64. Its error (≈ 6e-12 in c by the
 /// third-order extrapolation of the errors printed below) is far below

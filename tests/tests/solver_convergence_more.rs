@@ -2,9 +2,9 @@
 //! adaptive schemes (ARK4(3)6L[2]SA, SBDF2–4, ETDRK4), and the accuracy of
 //! the φ-functions used by ETDRK4.
 
+use porodrop_tests::convergence_setup as setup;
 use porodrop_tests::{fixed, integrate, max_abs, max_diff, model, observed_orders, sci};
 use solver::driver::{run, RunConfig};
-use solver::initial::Perturbation;
 use solver::linalg::Dense;
 use solver::scheme::etd::{phi_functions, phi_functions_augmented};
 use solver::scheme::tableau::ark436l2sa;
@@ -12,19 +12,6 @@ use solver::scheme::{imex_tableau, registry, Family};
 use solver::{Model, State};
 
 const T_END: f64 = 20.0;
-
-/// The setup of `solver_convergence.rs`: N = 32, Pe = 7, a visible
-/// perturbation of both symmetry classes; nonlinear by 20 s.
-fn setup() -> (Model, State) {
-    let model = model(32, 7.0, 1e-5);
-    let s0 = Perturbation {
-        symmetric_amplitude: 0.05,
-        antisymmetric_amplitude: 0.01,
-        seed: 1,
-    }
-    .state(&model);
-    (model, s0)
-}
 
 /// Reference: ark436l2sa (fourth order) at the fixed step 0.05/32 s.
 fn reference(model: &Model, s0: &State) -> State {
