@@ -10,6 +10,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::{Model, State};
+use crate::scene::RunSpec;
 use crate::scheme::adaptive::{AdaptiveRk, Tolerance};
 use crate::scheme::{imex_tableau, info, names, Stepper};
 use std::time::Instant;
@@ -19,27 +20,15 @@ pub const DEFAULT_RTOL: f64 = 1e-6;
 /// Default absolute tolerance of adaptive schemes (µm for `u`, `c` dimensionless).
 pub const DEFAULT_ATOL: f64 = 1e-8;
 
-/// What to run: the scheme, its step, the end time and the sampling.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunConfig {
-    /// Scheme name from the registry.
-    pub scheme: String,
-    /// Requested time step (s); reduced so that it divides `sample_s`.
-    pub dt_s: f64,
-    /// End time (s).
-    pub t_end_s: f64,
-    /// Output interval (s).
-    pub sample_s: f64,
-    /// Relative tolerance (adaptive schemes only; fixed-step schemes ignore it).
-    pub rtol: f64,
-    /// Absolute tolerance (adaptive schemes only).
-    pub atol: f64,
-}
+/// What to run: the scheme, its step, the end time, the sampling and the
+/// tolerances. It is the scene's `[run]` table itself ([`RunSpec`]), so a
+/// scene's time stepping is handed to the driver as it stands.
+pub type RunConfig = RunSpec;
 
-impl RunConfig {
+impl RunSpec {
     /// A configuration with the default tolerances.
     pub fn new(scheme: &str, dt_s: f64, t_end_s: f64, sample_s: f64) -> Self {
-        RunConfig {
+        RunSpec {
             scheme: scheme.to_string(),
             dt_s,
             t_end_s,

@@ -3,7 +3,7 @@
 //! `x` in the body frame. Only what the scene asks for is kept.
 
 use crate::diagnostics::Observables;
-use crate::driver::{run, RunConfig, RunStats};
+use crate::driver::{run, RunStats};
 use crate::error::Result;
 use crate::linalg::Dense;
 use crate::model::{Model, State};
@@ -69,15 +69,7 @@ pub fn simulate_from(scene: &Scene, model: &Model, mut state: State) -> Result<R
     let mut series = Vec::new();
     let mut fields = Vec::new();
     let mut k = 0u64;
-    let cfg = RunConfig {
-        scheme: scene.run.scheme.clone(),
-        dt_s: scene.run.dt_s,
-        t_end_s: scene.run.t_end_s,
-        sample_s: scene.run.sample_s,
-        rtol: scene.run.rtol,
-        atol: scene.run.atol,
-    };
-    let stats = run(model, &mut state, &cfg, |m, s| {
+    let stats = run(model, &mut state, &scene.run, |m, s| {
         series.push(Observables::of(m, s)?);
         if let Some(ip) = &interp {
             if k.is_multiple_of(every) && s.t_s >= rec.field_from_s - 1e-9 {

@@ -175,6 +175,27 @@ pub fn convergence_setup() -> (Model, State) {
     (model, s0)
 }
 
+/// Max-norm errors of `c` and of `u` (relative to max|u_ref|) at the end
+/// time `t_end` (s) for steps `dt`, `dt/2`, `dt/4`, against the reference `r`.
+pub fn step_halving_errors(
+    model: &Model,
+    s0: &State,
+    r: &State,
+    name: &str,
+    dt: f64,
+    t_end: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let umax = max_abs(&r.u_um);
+    let (mut ec, mut eu) = (Vec::new(), Vec::new());
+    for k in 0..3 {
+        let mut s = s0.clone();
+        integrate(model, &mut s, name, dt / 2f64.powi(k), t_end).unwrap();
+        ec.push(max_diff(&s.c, &r.c));
+        eu.push(max_diff(&s.u_um, &r.u_um) / umax);
+    }
+    (ec, eu)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,7 @@
 //! fixed N: observed orders from errors at dt, dt/2, dt/4.
 
 use porodrop_tests::convergence_setup as setup;
-use porodrop_tests::{fixed, integrate, max_abs, max_diff, observed_orders, sci};
+use porodrop_tests::{fixed, integrate, max_diff, observed_orders, sci, step_halving_errors};
 use solver::scheme::imex_tableaux;
 use solver::{Model, State};
 
@@ -17,17 +17,8 @@ fn reference(model: &Model, s0: &State) -> State {
     r
 }
 
-/// Max-norm errors of `c` and of `u` (relative to max|u_ref|) at dt, dt/2, dt/4.
 fn errors(model: &Model, s0: &State, r: &State, name: &str, dt: f64) -> (Vec<f64>, Vec<f64>) {
-    let umax = max_abs(&r.u_um);
-    let (mut ec, mut eu) = (Vec::new(), Vec::new());
-    for k in 0..3 {
-        let mut s = s0.clone();
-        integrate(model, &mut s, name, dt / 2f64.powi(k), T_END).unwrap();
-        ec.push(max_diff(&s.c, &r.c));
-        eu.push(max_diff(&s.u_um, &r.u_um) / umax);
-    }
-    (ec, eu)
+    step_halving_errors(model, s0, r, name, dt, T_END)
 }
 
 fn check_orders(name: &str, design: u32, dt: f64, ec: &[f64], eu: &[f64]) {

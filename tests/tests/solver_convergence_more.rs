@@ -3,7 +3,9 @@
 //! the φ-functions used by ETDRK4.
 
 use porodrop_tests::convergence_setup as setup;
-use porodrop_tests::{fixed, integrate, max_abs, max_diff, model, observed_orders, sci};
+use porodrop_tests::{
+    fixed, integrate, max_abs, max_diff, model, observed_orders, sci, step_halving_errors,
+};
 use solver::driver::{run, RunConfig};
 use solver::linalg::Dense;
 use solver::scheme::etd::{phi_functions, phi_functions_augmented};
@@ -91,15 +93,7 @@ fn ark436l2sa_satisfies_its_order_conditions() {
 }
 
 fn errors(model: &Model, s0: &State, r: &State, name: &str, dt: f64) -> (Vec<f64>, Vec<f64>) {
-    let umax = max_abs(&r.u_um);
-    let (mut ec, mut eu) = (Vec::new(), Vec::new());
-    for k in 0..3 {
-        let mut s = s0.clone();
-        integrate(model, &mut s, name, dt / 2f64.powi(k), T_END).unwrap();
-        ec.push(max_diff(&s.c, &r.c));
-        eu.push(max_diff(&s.u_um, &r.u_um) / umax);
-    }
-    (ec, eu)
+    step_halving_errors(model, s0, r, name, dt, T_END)
 }
 
 /// Every scheme of order ≥ 2 outside the ARS family, run at a fixed step,

@@ -229,19 +229,13 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     write_frame(&pq, &mut frame(&lab)?, &scene, ID)?;
     let stem = figure_dir().join(ID);
     plot(&run.data, &lab, t_a, &stem)?;
-    let sum = dir.join("summary.json");
-    let mut m = summary_of(&numbers);
-    m.insert("scene".into(), serde_json::json!(fig1::ID));
-    m.insert("window_s".into(), serde_json::json!([t_a, t_end]));
-    write_summary(&sum, &m)?;
-    Ok(Outcome {
+    finish_from_fig1_run(
         numbers,
-        runs: vec![(run.key, run.hit)],
-        paths: vec![
-            pq,
-            stem.with_extension("png"),
-            stem.with_extension("svg"),
-            sum,
-        ],
-    })
+        (run.key, run.hit),
+        &dir,
+        pq,
+        &stem,
+        "window_s",
+        [t_a, t_end],
+    )
 }

@@ -253,6 +253,37 @@ pub fn summary_of(numbers: &BTreeMap<String, f64>) -> BTreeMap<String, serde_jso
         .collect()
 }
 
+/// The tail of a target that draws from Fig. 1's cached run: write
+/// `summary.json` (its key numbers, `scene`, and its time window under
+/// `window_key`) into `dir`, and report the data file, the PNG/SVG pair at
+/// `stem` and the summary as written.
+#[allow(clippy::too_many_arguments)]
+pub fn finish_from_fig1_run(
+    numbers: BTreeMap<String, f64>,
+    run: (String, bool),
+    dir: &Path,
+    data_file: PathBuf,
+    stem: &Path,
+    window_key: &str,
+    window_s: [f64; 2],
+) -> Result<Outcome, FigError> {
+    let sum = dir.join("summary.json");
+    let mut m = summary_of(&numbers);
+    m.insert("scene".into(), serde_json::json!(super::fig1::ID));
+    m.insert(window_key.into(), serde_json::json!(window_s));
+    write_summary(&sum, &m)?;
+    Ok(Outcome {
+        numbers,
+        runs: vec![run],
+        paths: vec![
+            data_file,
+            stem.with_extension("png"),
+            stem.with_extension("svg"),
+            sum,
+        ],
+    })
+}
+
 /// Write `summary.json` (sorted keys, so the bytes are deterministic).
 pub fn write_summary(
     path: &Path,
