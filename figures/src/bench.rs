@@ -226,6 +226,7 @@ fn settings(quick: bool, ns: &[usize]) -> Vec<Setting> {
             ("sbdf3", vec![0.1]),
             ("sbdf4", vec![0.2, 0.1]),
             ("etdrk4", vec![0.5, 0.25]),
+            ("ars443-lin", vec![0.1]),
             ("paper", vec![0.02]),
         ]
     } else {
@@ -236,6 +237,8 @@ fn settings(quick: bool, ns: &[usize]) -> Vec<Setting> {
             ("sbdf3", vec![0.1, 0.05, 0.025]),
             ("sbdf4", vec![0.2, 0.1, 0.05]),
             ("etdrk4", vec![0.5, 0.25, 0.125, 0.0625]),
+            ("ars443-lin", vec![0.2, 0.1, 0.05]),
+            ("ars443-linc", vec![0.2, 0.1, 0.05]),
             ("paper", vec![0.02]),
         ]
     };

@@ -165,7 +165,7 @@ where
             while state.t_s < tk {
                 ad.advance(model, state, t_end)?;
             }
-            ad.interpolate(tk, state.t_s, state, &mut sample);
+            ad.sample(model, tk, state, &mut sample)?;
             observe(model, &sample)?;
         }
     }

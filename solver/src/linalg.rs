@@ -236,6 +236,130 @@ impl Lu {
     }
 }
 
+/// LU with partial pivoting of `I + s A`, in place and allocation-free
+/// after [`LuInPlace::new`]: for the per-step matrices of the linearised
+/// schemes (`N <= 2 · 128`), refactored every step, where faer's
+/// allocating factorisation would put an allocation in the stepping loop.
+/// Row-major, the elimination's inner loops run along contiguous rows.
+#[derive(Debug, Clone)]
+pub struct LuInPlace {
+    n: usize,
+    a: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl LuInPlace {
+    /// Buffers for size `n`.
+    pub fn new(n: usize) -> Self {
+        LuInPlace {
+            n,
+            a: vec![0.0; n * n],
+            perm: (0..n).collect(),
+        }
+    }
+
+    /// Factor `I + s A`. Fails on a zero or non-finite pivot.
+    pub fn factor_shifted(&mut self, a: &Dense, s: f64) -> Result<()> {
+        let n = self.n;
+        assert_eq!((a.rows, a.cols), (n, n), "factor_shifted: wrong size");
+        for (d, v) in self.a.iter_mut().zip(&a.data) {
+            *d = s * v;
+        }
+        for i in 0..n {
+            self.a[i * n + i] += 1.0;
+            self.perm[i] = i;
+        }
+        for k in 0..n {
+            let mut p = k;
+            let mut best = self.a[k * n + k].abs();
+            for i in k + 1..n {
+                let v = self.a[i * n + k].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            if !(best.is_finite() && best > 0.0) {
+                return Err(Error::LinearAlgebra(format!(
+                    "pivot {k} of {n} is {best} (singular or not finite)"
+                )));
+            }
+            if p != k {
+                for j in 0..n {
+                    self.a.swap(k * n + j, p * n + j);
+                }
+                self.perm.swap(k, p);
+            }
+            let (top, rest) = self.a.split_at_mut((k + 1) * n);
+            let prow = &top[k * n..];
+            let piv = prow[k];
+            for i in 0..n - k - 1 {
+                let row = &mut rest[i * n..(i + 1) * n];
+                let l = row[k] / piv;
+                row[k] = l;
+                if l != 0.0 {
+                    for (x, &y) in row[k + 1..].iter_mut().zip(&prow[k + 1..]) {
+                        *x -= l * y;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Solve in place, `b <- (I + s A)^{-1} b`, with the last factorisation.
+    /// Fails on a non-finite result. Allocation-free.
+    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
+        let n = self.n;
+        assert_eq!(b.len(), n);
+        // Forward substitution with the row permutation folded in: the
+        // factor's row k is the original row perm[k].
+        permute(b, &self.perm);
+        for i in 1..n {
+            let row = &self.a[i * n..i * n + i];
+            b[i] -= dot(row, &b[..i]);
+        }
+        for i in (0..n).rev() {
+            let row = &self.a[i * n..(i + 1) * n];
+            let s = dot(&row[i + 1..], &b[i + 1..]);
+            b[i] = (b[i] - s) / row[i];
+        }
+        if b.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(Error::LinearAlgebra("singular system".into()))
+        }
+    }
+}
+
+/// `b <- P b` with `(P b)_k = b_{perm[k]}`, in place: each cycle of `perm`
+/// is rotated once, from its smallest index (no extra memory).
+fn permute(b: &mut [f64], perm: &[usize]) {
+    // Small n: an O(n^2) cycle-leader pass that needs no extra memory.
+    let n = b.len();
+    for start in 0..n {
+        // Process each cycle once, from its smallest index.
+        let mut k = perm[start];
+        while k > start {
+            k = perm[k];
+        }
+        if k < start {
+            continue;
+        }
+        let first = b[start];
+        let mut cur = start;
+        loop {
+            let next = perm[cur];
+            if next == start {
+                b[cur] = first;
+                break;
+            }
+            b[cur] = b[next];
+            cur = next;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -265,6 +389,52 @@ mod tests {
         for i in 0..n {
             assert!((x[i] - y[i]).abs() < 1e-13);
         }
+    }
+
+    #[test]
+    fn in_place_lu_matches_faer() {
+        let n = 9;
+        let mut a = Dense::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                a[(i, j)] = ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 0.5 } else { 0.0 };
+            }
+        }
+        let s = -0.37;
+        let mut m = a.clone();
+        m.scale(s);
+        for i in 0..n {
+            m[(i, i)] += 1.0;
+        }
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 0.1).collect();
+        let mut x = b.clone();
+        Lu::new(&m).unwrap().solve_in_place(&mut x).unwrap();
+        let mut lu = LuInPlace::new(n);
+        lu.factor_shifted(&a, s).unwrap();
+        let mut y = b.clone();
+        lu.solve_in_place(&mut y).unwrap();
+        for i in 0..n {
+            assert!(
+                (x[i] - y[i]).abs() < 1e-12 * (1.0 + x[i].abs()),
+                "{i}: {} vs {}",
+                x[i],
+                y[i]
+            );
+        }
+        // A singular matrix is an error, not garbage.
+        let mut z = Dense::zeros(n, n);
+        for i in 0..n {
+            z[(i, i)] = 1.0;
+        }
+        assert!(lu.factor_shifted(&z, -1.0).is_err());
+    }
+
+    #[test]
+    fn permutation_in_place() {
+        let perm = [2usize, 0, 3, 1, 4];
+        let mut b = [10.0, 11.0, 12.0, 13.0, 14.0];
+        permute(&mut b, &perm);
+        assert_eq!(b, [12.0, 10.0, 13.0, 11.0, 14.0]);
     }
 
     #[test]

@@ -380,6 +380,12 @@ impl Model {
         self.grid.integrate(c)
     }
 
+    /// The advective-flux operator `-D1` (conservatively corrected, 1/µm):
+    /// `dc_E = A (w∘c)`.
+    pub fn advection_operator(&self) -> &Dense {
+        &self.advection
+    }
+
     /// Linear operators of the mechanics at the HSS, for the Jacobian:
     /// returns `(G E D2, G D1, G1, 1 + γ ρ_f <G1>)`.
     pub fn mechanics_operators(&self) -> (&Dense, &Dense, &[f64], f64) {

@@ -171,41 +171,61 @@ fn long_run_conserves_the_regulator() {
     assert!(xmax > 0.1, "the run must reach the oscillating state");
 }
 
-/// Irregular regime, Pe 9.5: the mean boundary speed and the regime class
-/// (moving: |X| excursions over 1 µm) are stable under changes of step,
-/// tolerance and N, within 10%, over 500 s after a 1000 s transient. Slow
-/// (about a minute): run with `--ignored`.
+/// Irregular regime, Pe 9.5 (past its Lyapunov time of ~30 s trajectories
+/// are not comparable): the statistics are. Over `[2000, 6000] s`, after the
+/// transient, every variant — step halved, tolerance instead of a step, N
+/// raised, another scheme family — must (i) be classified irregular by the
+/// Fig. 3 classifier (`K >= 5` excited modes, `solver::spectrum`), and
+/// (ii) give the mean boundary speed `<|U(0, t)|>` of the baseline within
+/// 10 %. The settings sit inside each scheme's measured stable range at
+/// Pe 9.5 (`solver/examples/stiff_probe.rs`).
 #[test]
-#[ignore]
 fn irregular_statistics_are_stable() {
+    use solver::spectrum::{excited_modes_after, Criteria, Motion};
     let mut means = Vec::new();
     for (n, scheme, dt, rtol) in [
-        (48, "ark436l2sa", 0.05, 1e-6),
-        (48, "ark436l2sa", 0.05, 1e-8),
-        (64, "ark436l2sa", 0.05, 1e-6),
-        (48, "ars443", 0.01, 1e-6),
+        (48, "ars443", 0.1, 0.0),
+        (48, "ars443", 0.05, 0.0),
+        (64, "ars443", 0.1, 0.0),
+        (48, "ark436l2sa", 0.05, 1e-4),
+        (48, "etdrk4", 0.1, 0.0),
     ] {
         let m = model(n, 9.5, 1e-5);
-        let mut s: State = Perturbation::default().state(&m);
+        let mut s: State = Perturbation {
+            symmetric_amplitude: 1e-3,
+            antisymmetric_amplitude: 1e-3,
+            seed: 1,
+        }
+        .state(&m);
         let cfg = RunConfig {
-            rtol,
-            atol: 1e-2 * rtol,
-            ..RunConfig::new(scheme, dt, 1500.0, 0.5)
+            rtol: if rtol > 0.0 { rtol } else { 1e-6 },
+            atol: if rtol > 0.0 { rtol } else { 1e-8 },
+            ..RunConfig::new(scheme, dt, 6000.0, 1.0)
         };
-        let (mut sum, mut k, mut xmax) = (0.0, 0u64, 0.0f64);
+        let (mut t, mut x, mut sum, mut k) = (Vec::new(), Vec::new(), 0.0, 0u64);
         run(&m, &mut s, &cfg, |m, st| {
-            if st.t_s >= 1000.0 {
+            if st.t_s >= 2000.0 {
                 let mech = m.mechanics(st)?;
                 sum += mech.gel_velocity_um_s[0].abs();
                 k += 1;
-                xmax = xmax.max(st.u_um[0].abs());
+                t.push(st.t_s);
+                x.push(st.u_um[0]);
             }
             Ok(())
         })
         .unwrap();
         let mean = sum / k as f64;
-        println!("Pe 9.5 {scheme} N {n} dt {dt} rtol {rtol:e}: mean |U(0)| {mean:.4e} um/s, max |X| {xmax:.3} um");
-        assert!(xmax > 1.0, "class changed: not moving");
+        let modes = excited_modes_after(&t, &x, 2000.0, &Criteria::default()).unwrap();
+        println!(
+            "Pe 9.5 {scheme} N {n} dt {dt} rtol {rtol:e}: mean |U(0)| {mean:.4} um/s, K = {}",
+            modes.k
+        );
+        assert_eq!(
+            modes.motion(),
+            Motion::Irregular,
+            "{scheme} N {n}: K = {}",
+            modes.k
+        );
         means.push(mean);
     }
     let m0 = means[0];

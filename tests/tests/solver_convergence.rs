@@ -98,3 +98,76 @@ fn paper_scheme_is_first_order_and_converges_to_the_reduced_model() {
     );
     assert!(delta < 0.05 * ec[2], "{delta:e}");
 }
+
+#[test]
+fn linearised_schemes_converge_at_their_design_order() {
+    // The frozen-Jacobian split changes the stages, not the order: both
+    // variants must show ars443's third order on the same problem.
+    let (model, s0) = setup();
+    let r = reference(&model, &s0);
+    let names: Vec<_> = solver::scheme::linearised_schemes()
+        .into_iter()
+        .map(|l| l.0)
+        .collect();
+    assert_eq!(names, ["ars443-lin", "ars443-linc"]);
+    for name in names {
+        let info = solver::scheme::info(name).unwrap();
+        let (ec, eu) = errors(&model, &s0, &r, name, 0.05);
+        check_orders(name, info.order, 0.05, &ec, &eu);
+    }
+}
+
+#[test]
+fn linearised_jacobian_matches_finite_differences() {
+    use solver::model::Workspace;
+    use solver::scheme::linearised::{Coupling, LinearisedImex};
+    let (model, s0) = setup();
+    let mut s = s0.clone();
+    integrate(&model, &mut s, "ars443", 0.05, 5.0).unwrap();
+    let n = model.n();
+    let tab = solver::scheme::imex_tableau("ars443").unwrap().unwrap();
+    let mut lin = LinearisedImex::new(&model, tab, Coupling::Full).unwrap();
+    lin.assemble(&model, &s.u_um, &s.c).unwrap();
+    let jac = lin.jacobian().clone();
+    let mut ws = Workspace::new(n);
+    let f = |u: &[f64], c: &[f64], ws: &mut Workspace| {
+        let (mut du, mut dc, mut sc, mut di) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        model.explicit_rhs(u, c, &mut du, &mut dc, ws).unwrap();
+        model.implicit_rhs(c, &mut di, &mut sc);
+        dc.iter_mut().zip(&di).for_each(|(a, b)| *a += b);
+        [du, dc].concat()
+    };
+    let mut worst = 0.0f64;
+    let scale = jac.data.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    for k in 0..2 * n {
+        let h = 1e-6;
+        let (mut up, mut cp, mut um, mut cm) =
+            (s.u_um.clone(), s.c.clone(), s.u_um.clone(), s.c.clone());
+        if k < n {
+            up[k] += h;
+            um[k] -= h;
+        } else {
+            cp[k - n] += h;
+            cm[k - n] -= h;
+        }
+        let (fp, fm) = (f(&up, &cp, &mut ws), f(&um, &cm, &mut ws));
+        for i in 0..2 * n {
+            let fd = (fp[i] - fm[i]) / (2.0 * h);
+            worst = worst.max((fd - jac[(i, k)]).abs());
+        }
+    }
+    println!(
+        "linearised Jacobian vs central differences: max |Δ| = {worst:.2e} (max |J| = {scale:.2e})"
+    );
+    assert!(worst < 1e-6 * scale, "{worst:e} vs {scale:e}");
+    // The regulator-only variant is the c–c block of the same matrix.
+    let tab = solver::scheme::imex_tableau("ars443").unwrap().unwrap();
+    let mut linc = LinearisedImex::new(&model, tab, Coupling::Regulator).unwrap();
+    linc.assemble(&model, &s.u_um, &s.c).unwrap();
+    for i in 0..n {
+        for j in 0..n {
+            assert_eq!(linc.jacobian()[(i, j)], jac[(n + i, n + j)]);
+        }
+    }
+}

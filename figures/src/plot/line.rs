@@ -276,14 +276,14 @@ impl LinePanel {
         }
 
         let lw = st.line_width();
-        let mut has_legend = false;
+        let mut entries: Vec<(String, RGBColor, LineStyle)> = Vec::new();
         for (i, s) in self.series.iter().enumerate() {
             let color = s.color.unwrap_or(PALETTE[i % PALETTE.len()]);
             let stroke = color.stroke_width(lw);
             let r = st.px(4.0);
             let mut first = true;
             for seg in self.segments(s) {
-                let anno = match s.style {
+                match s.style {
                     LineStyle::Solid | LineStyle::LineMarkers => {
                         chart.draw_series(LineSeries::new(seg.iter().copied(), stroke))?
                     }
@@ -298,31 +298,7 @@ impl LinePanel {
                     }
                 };
                 if first && !s.label.is_empty() {
-                    let sty = s.style;
-                    let half = st.px(14.0) as i32;
-                    anno.label(s.label.as_str()).legend(move |(x, y)| {
-                        let stroke = color.stroke_width(lw);
-                        let seg = half * 2 / 3;
-                        let (p1, p2) = match sty {
-                            LineStyle::Dashed => (
-                                vec![(0, 0), (seg, 0)],
-                                vec![(2 * half - seg, 0), (2 * half, 0)],
-                            ),
-                            LineStyle::Markers => (vec![], vec![]),
-                            _ => (vec![(0, 0), (2 * half, 0)], vec![]),
-                        };
-                        let marker = matches!(sty, LineStyle::Markers | LineStyle::LineMarkers);
-                        let fill = if marker {
-                            color.filled()
-                        } else {
-                            color.mix(0.0).filled()
-                        };
-                        EmptyElement::at((x, y))
-                            + PathElement::new(p1, stroke)
-                            + PathElement::new(p2, stroke)
-                            + Circle::new((half, 0), if marker { r } else { 0 }, fill)
-                    });
-                    has_legend = true;
+                    entries.push((s.label.clone(), color, s.style));
                 }
                 first = false;
                 if s.style == LineStyle::LineMarkers {
@@ -331,25 +307,85 @@ impl LinePanel {
             }
         }
 
-        if has_legend && self.legend != Legend::None {
-            let pos = match self.legend {
-                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-                Legend::LowerRight => SeriesLabelPosition::LowerRight,
-                Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-                _ => SeriesLabelPosition::UpperRight,
-            };
-            chart
-                .configure_series_labels()
-                .position(pos)
-                .margin(st.px(12.0))
-                .legend_area_size(st.px(40.0))
-                .label_font((FONT, st.legend()))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(160, 160, 160))
-                .draw()?;
+        if !entries.is_empty() && self.legend != Legend::None {
+            draw_legend(
+                &chart.plotting_area().strip_coord_spec(),
+                &entries,
+                self.legend,
+                st,
+            )?;
         }
         Ok(())
     }
+}
+
+/// The legend, laid out by hand: one row per entry at a fixed pitch, the
+/// text vertically centred on its glyph (plotters' own series labels let
+/// the text drift from the glyphs as rows accumulate).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, RGBColor, LineStyle)],
+    corner: Legend,
+    st: &Style,
+) -> Result<(), PlotError> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let font = TextStyle::from((FONT, st.legend()).into_font());
+    let pitch = (st.legend() as f64 * 1.35).ceil() as i32;
+    let glyph = st.px(28.0) as i32;
+    let gap = st.px(8.0) as i32;
+    let pad = st.px(8.0) as i32;
+    let margin = st.px(12.0) as i32;
+    let text_w = entries
+        .iter()
+        .map(|(l, _, _)| {
+            area.estimate_text_size(l, &font)
+                .map(|(w, _)| w as i32)
+                .unwrap_or(0)
+        })
+        .max()
+        .unwrap_or(0);
+    let (w, h) = (
+        pad * 2 + glyph + gap + text_w,
+        pad * 2 + pitch * entries.len() as i32,
+    );
+    let (aw, ah) = area.dim_in_pixel();
+    let (aw, ah) = (aw as i32, ah as i32);
+    let (x0, y0) = match corner {
+        Legend::UpperLeft => (margin, margin),
+        Legend::LowerLeft => (margin, ah - margin - h),
+        Legend::LowerRight => (aw - margin - w, ah - margin - h),
+        _ => (aw - margin - w, margin),
+    };
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + w, y0 + h)],
+        WHITE.mix(0.85).filled(),
+    ))?;
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + w, y0 + h)],
+        RGBColor(160, 160, 160).stroke_width(1),
+    ))?;
+    let lw = st.line_width();
+    let r = st.px(4.0);
+    let style = font.pos(Pos::new(HPos::Left, VPos::Center));
+    for (k, (label, color, sty)) in entries.iter().enumerate() {
+        let yc = y0 + pad + pitch * k as i32 + pitch / 2;
+        let (xa, xb) = (x0 + pad, x0 + pad + glyph);
+        let stroke = color.stroke_width(lw);
+        match sty {
+            LineStyle::Dashed => {
+                let seg = glyph / 3;
+                area.draw(&PathElement::new(vec![(xa, yc), (xa + seg, yc)], stroke))?;
+                area.draw(&PathElement::new(vec![(xb - seg, yc), (xb, yc)], stroke))?;
+            }
+            LineStyle::Markers => {}
+            _ => area.draw(&PathElement::new(vec![(xa, yc), (xb, yc)], stroke))?,
+        }
+        if matches!(sty, LineStyle::Markers | LineStyle::LineMarkers) {
+            area.draw(&Circle::new(((xa + xb) / 2, yc), r, color.filled()))?;
+        }
+        area.draw(&Text::new(label.clone(), (xb + gap, yc), style.clone()))?;
+    }
+    Ok(())
 }
 
 /// Axis range from a fixed range or the data range (padded by `pad` of the

@@ -299,7 +299,18 @@ pub(crate) fn split_title<DB: DrawingBackend>(
     let h = style.title() + style.px(16.0);
     let (top, rest) = area.split_vertically(h);
     let (w, th) = top.dim_in_pixel();
-    let font = (FONT, style.title()).into_font().style(FontStyle::Bold);
+    // Shrink a title wider than the figure so that it is never clipped.
+    let mut size = style.title() as f64;
+    let fits = 0.96 * w as f64;
+    if let Ok((tw, _)) = top.estimate_text_size(
+        title,
+        &TextStyle::from((FONT, size).into_font().style(FontStyle::Bold)),
+    ) {
+        if tw as f64 > fits {
+            size *= fits / tw as f64;
+        }
+    }
+    let font = (FONT, size).into_font().style(FontStyle::Bold);
     let text = font
         .color(&BLACK)
         .pos(plotters::style::text_anchor::Pos::new(

@@ -80,6 +80,7 @@ pub struct AdaptiveRk {
     accepted: u64,
     rejected: u64,
     h_sum: f64,
+    direct_samples: u64,
 }
 
 impl AdaptiveRk {
@@ -121,6 +122,7 @@ impl AdaptiveRk {
             accepted: 0,
             rejected: 0,
             h_sum: 0.0,
+            direct_samples: 0,
         })
     }
 
@@ -239,6 +241,46 @@ impl AdaptiveRk {
                 });
             }
         }
+    }
+
+    /// The state at `t` (s) inside the last accepted step `[t_n, t_{n+1}]`
+    /// ending at `y1`, into `out`: the cubic Hermite interpolant, or, where
+    /// the interpolant leaves the admissible range (`c <= -1` or not finite:
+    /// it can overshoot across a steep step at loose tolerances, although
+    /// both ends are admissible), direct steps of the pair from `y_n` to `t`
+    /// (one, or up to 64 equal sub-steps if a stage leaves the range), after
+    /// which the reused first stage is restored at `y1`.
+    pub fn sample(&mut self, model: &Model, t: f64, y1: &State, out: &mut State) -> Result<()> {
+        self.interpolate(t, y1.t_s, y1, out);
+        if out.check().is_ok() {
+            return Ok(());
+        }
+        // Direct steps from y_n: one, else 2, 4, ... 64 equal sub-steps
+        // (each shorter than the accepted step, so within its tolerance).
+        let span = t - self.y0.t_s;
+        let mut result = Ok(());
+        for level in 0..7 {
+            let m = 1u32 << level;
+            out.t_s = self.y0.t_s;
+            out.u_um.copy_from_slice(&self.y0.u_um);
+            out.c.copy_from_slice(&self.y0.c);
+            result = (0..m).try_for_each(|_| {
+                self.rk.step(model, out, span / m as f64)?;
+                out.check()
+            });
+            if result.is_ok() {
+                break;
+            }
+        }
+        out.t_s = t;
+        self.direct_samples += 1;
+        self.rk.eval_first_stage(model, y1)?;
+        result
+    }
+
+    /// Samples taken by a direct step instead of the interpolant.
+    pub fn direct_samples(&self) -> u64 {
+        self.direct_samples
     }
 
     /// The cubic Hermite interpolant of the last accepted step at `t`

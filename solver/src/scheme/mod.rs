@@ -11,6 +11,7 @@
 pub mod adaptive;
 pub mod etd;
 pub mod imex_rk;
+pub mod linearised;
 pub mod multistep;
 pub mod paper;
 pub mod tableau;
@@ -29,6 +30,8 @@ pub enum Family {
     Multistep,
     /// Exponential time differencing (ETDRK4) on the reduced model.
     Exponential,
+    /// IMEX RK with the step's frozen Jacobian as the implicit part.
+    Linearised,
 }
 
 /// What the registry knows of a scheme.
@@ -62,6 +65,14 @@ pub fn imex_tableau(name: &str) -> Option<Result<tableau::ImexTableau>> {
         .map(|t| t.checked())
 }
 
+/// Every linearised IMEX scheme: `(name, tableau, implicit blocks)`.
+pub fn linearised_schemes() -> Vec<(&'static str, &'static str, linearised::Coupling)> {
+    vec![
+        ("ars443-lin", "ars443", linearised::Coupling::Full),
+        ("ars443-linc", "ars443", linearised::Coupling::Regulator),
+    ]
+}
+
 /// The ordered registry of all schemes.
 pub fn registry() -> Vec<SchemeInfo> {
     let mut v = vec![SchemeInfo {
@@ -88,6 +99,17 @@ pub fn registry() -> Vec<SchemeInfo> {
         family: Family::Exponential,
         adaptive: false,
     });
+    v.extend(linearised_schemes().into_iter().map(|(name, t, _)| {
+        SchemeInfo {
+            name,
+            order: imex_tableaux()
+                .iter()
+                .find(|x| x.name == t)
+                .map_or(0, |x| x.order),
+            family: Family::Linearised,
+            adaptive: false,
+        }
+    }));
     v
 }
 
@@ -129,6 +151,8 @@ pub enum Stepper {
     Multistep(Box<multistep::Multistep>),
     /// ETDRK4.
     Exponential(Box<etd::Etdrk4>),
+    /// A linearised IMEX RK scheme.
+    Linearised(Box<linearised::LinearisedImex>),
 }
 
 impl Stepper {
@@ -146,6 +170,12 @@ impl Stepper {
         }
         if name == ETDRK4 {
             return Ok(Stepper::Exponential(Box::new(etd::Etdrk4::new(model, dt)?)));
+        }
+        if let Some((_, t, coupling)) = linearised_schemes().into_iter().find(|l| l.0 == name) {
+            let tab = imex_tableau(t).expect("registered tableau")?;
+            return Ok(Stepper::Linearised(Box::new(
+                linearised::LinearisedImex::new(model, tab, coupling)?,
+            )));
         }
         if let Some(t) = multistep_table(name) {
             return Ok(Stepper::Multistep(Box::new(multistep::Multistep::new(
@@ -179,6 +209,7 @@ impl Stepper {
                 debug_assert_eq!(s.dt(), dt);
                 s.step(model, state)
             }
+            Stepper::Linearised(s) => s.step(model, state, dt),
         }
     }
 
@@ -189,6 +220,7 @@ impl Stepper {
             Stepper::ImexRk(s) => s.rhs_evals(),
             Stepper::Multistep(s) => s.rhs_evals(),
             Stepper::Exponential(s) => s.rhs_evals(),
+            Stepper::Linearised(s) => s.rhs_evals(),
         }
     }
 }
