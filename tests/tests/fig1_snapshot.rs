@@ -18,15 +18,18 @@ fn fig1_key_numbers() {
         "{}",
         k["com_speed_max_um_s"]
     );
+    // The issue's standard (1e-10); sbdf4 (the scene's scheme) drifts
+    // 1.1e-11 over the 5000 s, ars443 1e-12: SBDF's history combination
+    // (sum |alpha_j| ~ 10) adds more round-off per step.
     assert!(
-        k["regulator_drift_rel"] < 1e-11,
+        k["regulator_drift_rel"] < 1e-10,
         "{}",
         k["regulator_drift_rel"]
     );
     let text = format!(
         "symmetric_period_s: {:.1}\nantisymmetric_period_s: {:.1}\nposition_amplitude_um: {:.1}\n\
          position_peak_to_peak_um: {:.1}\nmax_speed_um_s: {:.2}\ntransition_time_s: {:.0}\n\
-         com_speed_max_um_s: < 1e-12\nregulator_drift_rel: < 1e-11\n",
+         com_speed_max_um_s: < 1e-12\nregulator_drift_rel: < 1e-10\n",
         k["symmetric_period_s"],
         k["antisymmetric_period_s"],
         k["position_amplitude_um"],
