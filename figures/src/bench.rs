@@ -545,7 +545,7 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
                 "dt_s": c.0.dt_s, "rtol": c.0.rtol, "period_error_rel": c.1, "wall_s": c.2})),
             "target_0_2s_met": best_4000.map(|c| c.2 <= 0.2),
         },
-        "defaults": defaults(&rows, best_4000.map(|c| &c.0)),
+        "defaults": defaults(&rows, &candidates, best_4000.map(|c| &c.0)),
     });
     write_atomic(
         &data_dir.join("summary.json"),
@@ -607,7 +607,28 @@ fn lyapunov(params: &Params, start: &(Model, State), len: f64) -> Result<f64, Fi
     Ok((d[k1] / d[k0]).ln() / (k1 - k0) as f64)
 }
 
-fn defaults(rows: &[Row], best_4000: Option<&Setting>) -> serde_json::Value {
+/// `scheme N n dt dt_s` of a committed scene (what a figure uses).
+fn scene_setting(id: &str) -> String {
+    let path = workspace_root()
+        .join("figures/scenes")
+        .join(format!("{id}.toml"));
+    match std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|t| Scene::from_toml(&t).ok())
+    {
+        Some(sc) => format!("{} N{} dt {}", sc.run.scheme, sc.params.n, sc.run.dt_s),
+        None => format!("(cannot read {})", path.display()),
+    }
+}
+
+/// The scheme each figure uses (read from its scene) beside the measured
+/// evidence for it: the study's fastest settings per window, the Fig. 1
+/// candidates, and the Fig. 3 sweep study (`figures/scenes/fig3_scheme_study.md`).
+fn defaults(
+    rows: &[Row],
+    candidates: &[(Setting, f64, f64, RunStats)],
+    best_4000: Option<&Setting>,
+) -> serde_json::Value {
     // For each window, the fastest setting at error <= 1e-6 (regular
     // windows) or <= 1e-4 (irregular: statistics only need that).
     let mut out = serde_json::Map::new();
@@ -626,25 +647,38 @@ fn defaults(rows: &[Row], best_4000: Option<&Setting>) -> serde_json::Value {
                 .unwrap_or(serde_json::Value::Null),
         );
     }
+    let fig1 = scene_setting("fig1");
+    let fig1_measured = candidates
+        .iter()
+        .find(|c| setting_label(&c.0) == fig1)
+        .map(|c| {
+            format!(
+                "period error {:.2e} in {:.3} s over the 4000 s scene",
+                c.1, c.2
+            )
+        })
+        .unwrap_or_else(|| "not among the 4000 s candidates".into());
     out.insert(
-        "fig1".into(),
+        "fig1_fig2_fig5_appendix_b".into(),
         serde_json::json!({
-            "recommended": best_4000.map(setting_label),
-            "reason": "fastest measured setting with relative period error <= 1e-6 over the 4000 s scene (see fig1_4000s)",
+            "in_use": fig1,
+            "measured": fig1_measured,
+            "fastest_at_1e-6": best_4000.map(setting_label),
+            "reason": "inside the 1e-6 period target by a wide margin at half the step and 1.5x the N of the fastest setting, which sits at sbdf4's stability limit; one run serves Figs. 1, 2, 5 and B (fields need N >= 48)",
         }),
     );
     out.insert(
-        "fig2_fig4_fig5_appendix_b".into(),
+        "fig4".into(),
         serde_json::json!({
-            "recommended": "as for the regular windows above (fastest_antisymmetric_at_1e-06); keep N >= 48",
-            "reason": "regular oscillations at nearby Pe: the antisymmetric/symmetric windows are the measured proxies; not benchmarked at their own parameters",
+            "in_use": scene_setting("fig4"),
+            "reason": "irregular (Pe 9.5): past the Lyapunov time only statistics are comparable; the test irregular_statistics_are_stable (tests/tests/hard_cases.rs, in CI) checks that ars443 at dt 0.1 and 0.05, N 48 and 64, ark436l2sa at rtol 1e-4 and etdrk4 at dt 0.1 all give the irregular class and the same mean speed within 10 %. ars443 at dt 0.05 s is well inside its stable step at Pe 9.5, sbdf4 blows up there (figures/scenes/fig3_scheme_study.md, stiff_probe)",
         }),
     );
     out.insert(
         "fig3".into(),
         serde_json::json!({
-            "recommended": "the fastest_irregular setting for Pe beyond the regular range, the regular one below",
-            "reason": "a phase diagram needs the class and mean speed only (error 1e-4 over the irregular window, shorter than the Lyapunov time). The sweep itself uses ars443 (N 48, dt 0.1 s; N 64, dt 0.05 s for Pe > 10): sbdf4 at those steps blew up in 125 of 212 simulated cells, and the adaptive pair needs steps of ~0.007 s in the irregular cells at rtol 1e-6 (20x slower than ars443 at dt 0.1)",
+            "in_use": "ars443 N48 dt 0.1 (Pe <= 10), N64 dt 0.05 (Pe > 10)",
+            "reason": "full sweeps at other schemes, steps and tolerances, compared cell by cell with this one, are in figures/scenes/fig3_scheme_study.md (with the commands): none was both cheaper and free of class changes and blow-ups. The step is limited by the solution's own time scale at Pe > 10, not by the IMEX split: the linearised schemes, with the exact step Jacobian implicit, fail at the same steps",
         }),
     );
     serde_json::Value::Object(out)
@@ -692,18 +726,11 @@ fn write_outputs(
     let mut schemes: Vec<&str> = rows.iter().map(|r| r.s.scheme).collect();
     schemes.sort();
     schemes.dedup();
-    for (p, w) in ["symmetric", "antisymmetric", "irregular", "paper_window"]
-        .into_iter()
-        .enumerate()
-    {
+    for w in ["symmetric", "antisymmetric", "irregular", "paper_window"] {
         let mut panel = LinePanel::new("wall time (s)", "error (max-norm, relative)")
             .title(w)
             .log_log()
-            .legend(if p == 0 {
-                Legend::LowerLeft
-            } else {
-                Legend::None
-            });
+            .legend(Legend::OutsideRight);
         // Labelled series first, then the rest, so the legend lists one entry
         // per scheme in registry order.
         let (mut labelled, mut rest) = (Vec::new(), Vec::new());
@@ -723,8 +750,8 @@ fn write_outputs(
                     .map(|r| (r.wall_s, r.error().max(1e-16)))
                     .collect();
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                // One legend entry per scheme, in the first panel only.
-                let label = if p == 0 && j == 0 {
+                // One legend entry per scheme and panel.
+                let label = if j == 0 {
                     format!(
                         "{sc} (N {})",
                         ns.iter()

@@ -777,17 +777,25 @@ fn bench_section(out: &mut String, root: &Path) {
     if let Some(d) = defaults.and_then(|v| v.as_object()) {
         let _ = writeln!(
             out,
-            "**Chosen default scheme per figure** (`defaults` in the summary):\n\n\
-             | figure | recommended | reason |\n|---|---|---|"
+            "**Scheme of each figure** (read from its scene TOML; `defaults` in the summary):\n\n\
+             | figure | in use | measured | reason |\n|---|---|---|---|"
         );
         for (k, v) in d {
-            if let Some(rec) = v.get("recommended") {
+            if let Some(used) = v.get("in_use") {
+                let measured = match (v.get("measured"), v.get("fastest_at_1e-6")) {
+                    (Some(m), Some(f)) => {
+                        format!("{}; fastest at 1e-6: {}", jtext(Some(m)), jtext(Some(f)))
+                    }
+                    (Some(m), None) => jtext(Some(m)),
+                    _ => "—".to_string(),
+                };
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {} |",
+                    "| {} | {} | {} | {} |",
                     k.replace("_fig", ", fig")
                         .replace("_appendix", ", appendix"),
-                    jtext(Some(rec)),
+                    jtext(Some(used)),
+                    measured,
                     jtext(v.get("reason"))
                 );
             }

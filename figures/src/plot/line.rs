@@ -50,6 +50,9 @@ pub enum Legend {
     LowerRight,
     /// Lower left corner.
     LowerLeft,
+    /// Outside the plot, right of it (the panel's width is shared; the
+    /// plot keeps its full height).
+    OutsideRight,
 }
 
 /// One (x, y) data series.
@@ -236,7 +239,22 @@ impl LinePanel {
         X::CoordDescType: ValueFormatter<f64>,
         Y::CoordDescType: ValueFormatter<f64>,
     {
-        let mut chart = ChartBuilder::on(area)
+        // An outside legend takes a strip on the right, sized to its text.
+        let labelled: Vec<&str> = self
+            .series
+            .iter()
+            .filter(|s| !s.label.is_empty())
+            .map(|s| s.label.as_str())
+            .collect();
+        let (area, strip) = if self.legend == Legend::OutsideRight && !labelled.is_empty() {
+            let w = legend_size(area, &labelled, st).0 + st.px(12.0) as i32;
+            let (aw, _) = area.dim_in_pixel();
+            let (l, r) = area.split_horizontally((aw as i32 - w).max(aw as i32 / 2));
+            (l, Some(r))
+        } else {
+            (area.clone(), None)
+        };
+        let mut chart = ChartBuilder::on(&area)
             .margin(st.margin())
             .margin_right(st.px(30.0))
             .x_label_area_size(st.px(70.0))
@@ -307,7 +325,10 @@ impl LinePanel {
             }
         }
 
-        if !entries.is_empty() && self.legend != Legend::None {
+        if let Some(strip) = strip {
+            let top = st.margin() as i32;
+            draw_legend(&strip.margin(top, 0, 0, 0), &entries, Legend::UpperLeft, st)?;
+        } else if !entries.is_empty() && self.legend != Legend::None {
             draw_legend(
                 &chart.plotting_area().strip_coord_spec(),
                 &entries,
@@ -317,6 +338,39 @@ impl LinePanel {
         }
         Ok(())
     }
+}
+
+/// Row pitch, glyph width, glyph-text gap and padding of a legend (px).
+fn legend_metrics(st: &Style) -> (i32, i32, i32, i32) {
+    (
+        (st.legend() as f64 * 1.35).ceil() as i32,
+        st.px(28.0) as i32,
+        st.px(8.0) as i32,
+        st.px(8.0) as i32,
+    )
+}
+
+/// Width and height (px) of the legend box of `labels`.
+fn legend_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    labels: &[&str],
+    st: &Style,
+) -> (i32, i32) {
+    let font = TextStyle::from((FONT, st.legend()).into_font());
+    let (pitch, glyph, gap, pad) = legend_metrics(st);
+    let text_w = labels
+        .iter()
+        .map(|l| {
+            area.estimate_text_size(l, &font)
+                .map(|(w, _)| w as i32)
+                .unwrap_or(0)
+        })
+        .max()
+        .unwrap_or(0);
+    (
+        pad * 2 + glyph + gap + text_w,
+        pad * 2 + pitch * labels.len() as i32,
+    )
 }
 
 /// The legend, laid out by hand: one row per entry at a fixed pitch, the
