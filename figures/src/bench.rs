@@ -546,6 +546,7 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
             "target_0_2s_met": best_4000.map(|c| c.2 <= 0.2),
         },
         "defaults": defaults(&rows, &candidates, best_4000.map(|c| &c.0)),
+        "linearised_vs_plain": linearised_vs_plain(&rows),
     });
     write_atomic(
         &data_dir.join("summary.json"),
@@ -605,6 +606,40 @@ fn lyapunov(params: &Params, start: &(Model, State), len: f64) -> Result<f64, Fi
         .unwrap_or(d.len() - 1)
         .max(k0 + 1);
     Ok((d[k1] / d[k0]).ln() / (k1 - k0) as f64)
+}
+
+/// Does treating the mechanics implicitly pay? For every window, N and step
+/// where ars443 and a linearised variant both ran: their errors and wall
+/// times at the same step, and the fastest wall time of each at the
+/// linearised run's error or better (any step).
+fn linearised_vs_plain(rows: &[Row]) -> serde_json::Value {
+    let mut out = Vec::new();
+    for lin in rows.iter().filter(|r| r.s.scheme.starts_with("ars443-lin")) {
+        let same = rows.iter().find(|r| {
+            r.window == lin.window
+                && r.s.scheme == "ars443"
+                && r.s.n == lin.s.n
+                && r.s.dt_s == lin.s.dt_s
+        });
+        let fastest_plain_at = rows
+            .iter()
+            .filter(|r| {
+                r.window == lin.window
+                    && r.s.scheme == "ars443"
+                    && r.s.n == lin.s.n
+                    && r.error() <= lin.error()
+            })
+            .map(|r| r.wall_s)
+            .min_by(f64::total_cmp);
+        out.push(serde_json::json!({
+            "window": lin.window, "scheme": lin.s.scheme, "n": lin.s.n, "dt_s": lin.s.dt_s,
+            "error": lin.error(), "wall_s": lin.wall_s,
+            "ars443_error_same_step": same.map(|r| r.error()),
+            "ars443_wall_same_step_s": same.map(|r| r.wall_s),
+            "ars443_fastest_wall_at_this_error_s": fastest_plain_at,
+        }));
+    }
+    serde_json::Value::Array(out)
 }
 
 /// `scheme N n dt dt_s` of a committed scene (what a figure uses).

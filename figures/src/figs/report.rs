@@ -774,6 +774,38 @@ fn bench_section(out: &mut String, root: &Path) {
         jtext(s.get("lyapunov_exponent_per_s")),
         jtext(s.get("lyapunov_time_s"))
     );
+    if let Some(rows) = s.get("linearised_vs_plain").and_then(|v| v.as_array()) {
+        let _ = writeln!(
+            out,
+            "**Does treating the mechanics implicitly pay?** `ars443-lin` takes the step's \
+             whole analytic Jacobian as the implicit part (`ars443-linc` its c–c block; \
+             `solver/src/scheme/linearised.rs`), against ars443 with implicit diffusion \
+             only, at the same N (— where ars443 never reached that error):\n\n\
+             | window | scheme, N, dt | error | wall (s) | ars443 error, same dt | ars443 wall, same dt (s) | ars443 fastest wall at this error (s) |\n\
+             |---|---|---|---|---|---|---|"
+        );
+        for r in rows {
+            let _ = writeln!(
+                out,
+                "| {} | {} N{} dt {} | {} | {} | {} | {} | {} |",
+                jtext(r.get("window")),
+                jtext(r.get("scheme")),
+                jtext(r.get("n")),
+                jtext(r.get("dt_s")),
+                jtext(r.get("error")),
+                jtext(r.get("wall_s")),
+                jtext(r.get("ars443_error_same_step")),
+                jtext(r.get("ars443_wall_same_step_s")),
+                jtext(r.get("ars443_fastest_wall_at_this_error_s")),
+            );
+        }
+        let _ = writeln!(
+            out,
+            "\nWhy no scheme, the linearised ones included, takes larger steps in the \
+             saturated and irregular cells of Fig. 3, and the full-sweep comparisons \
+             behind its setting: `figures/scenes/fig3_scheme_study.md`.\n"
+        );
+    }
     if let Some(d) = defaults.and_then(|v| v.as_object()) {
         let _ = writeln!(
             out,
