@@ -70,9 +70,10 @@ struct TargetOpts {
     #[arg(long)]
     force: bool,
     /// Worker threads for the independent runs of a target (each run is
-    /// sequential; the count changes no number).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=64))]
-    jobs: u16,
+    /// sequential; the count changes no number) [default: the CPUs
+    /// available to this process].
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=64))]
+    jobs: Option<u16>,
     /// Print cache decisions and every file written.
     #[arg(short, long)]
     verbose: bool,
@@ -87,7 +88,11 @@ struct TargetOpts {
 
 impl TargetOpts {
     fn ctx(&self) -> crate::figs::common::Ctx {
-        crate::figs::common::Ctx::new(self.force, self.jobs as usize, self.verbose)
+        let jobs = self
+            .jobs
+            .map(usize::from)
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get().min(64)));
+        crate::figs::common::Ctx::new(self.force, jobs, self.verbose)
     }
 }
 

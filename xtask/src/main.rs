@@ -24,7 +24,7 @@ targets:
 flags (figure targets, bench, report):
   --force                 recompute even if cached outputs are up to date
   --quick                 reduced set (bench only)
-  --jobs N, --jobs=N      worker threads across independent runs
+  --jobs N, --jobs=N      worker threads across independent runs (default: all CPUs)
   --out DIR, --out=DIR    output directory (bench only)
   -v, --verbose           more output
   -- ARGS...              pass ARGS to porodrop verbatim
