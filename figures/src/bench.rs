@@ -34,7 +34,7 @@
 //! `--quick` (CI, < 60 s): N 32/48, reference N 64 at rtol 1e-8, 100 s
 //! windows (paper point on 10 s), fewer settings.
 
-use crate::figs::common::{figure_dir, workspace_root, FigError};
+use crate::figs::common::{figure_dir, load_scene, workspace_root, FigError};
 use crate::io::{write_atomic, write_parquet_atomic};
 use crate::plot::{
     save_png_svg, Figure, Legend, LinePanel, LineStyle, Series, DEFAULT_SIZE, PALETTE,
@@ -285,9 +285,7 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
         .clone()
         .unwrap_or_else(|| root.join("data").join("bench"));
     let fig_dir = out.unwrap_or_else(figure_dir);
-    let text = std::fs::read_to_string(root.join("figures/scenes/fig1.toml"))
-        .map_err(|e| FigError::Other(format!("cannot read the fig1 scene: {e}")))?;
-    let scene = Scene::from_toml(&text)?;
+    let scene = load_scene("fig1")?;
     let (n_ref, rtol_ref, n_ref2, rtol_ref2) = if quick {
         (64, 1e-8, 48, 1e-7)
     } else {
@@ -644,15 +642,9 @@ fn linearised_vs_plain(rows: &[Row]) -> serde_json::Value {
 
 /// `scheme N n dt dt_s` of a committed scene (what a figure uses).
 fn scene_setting(id: &str) -> String {
-    let path = workspace_root()
-        .join("figures/scenes")
-        .join(format!("{id}.toml"));
-    match std::fs::read_to_string(&path)
-        .ok()
-        .and_then(|t| Scene::from_toml(&t).ok())
-    {
-        Some(sc) => format!("{} N{} dt {}", sc.run.scheme, sc.params.n, sc.run.dt_s),
-        None => format!("(cannot read {})", path.display()),
+    match load_scene(id) {
+        Ok(sc) => format!("{} N{} dt {}", sc.run.scheme, sc.params.n, sc.run.dt_s),
+        Err(e) => format!("({e})"),
     }
 }
 

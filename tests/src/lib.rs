@@ -196,6 +196,33 @@ pub fn step_halving_errors(
     (ec, eu)
 }
 
+/// Print the errors and observed orders of a step-halving study and assert
+/// that every observed order is within 0.3 of `design`, with errors at the
+/// smallest step still above 1e-9 (far above reference error and round-off).
+pub fn check_orders(name: &str, design: u32, dt: f64, ec: &[f64], eu: &[f64]) {
+    let (oc, ou) = (observed_orders(ec), observed_orders(eu));
+    println!(
+        "{name} (design order {design}), dt = {dt}, {}, {}: errors c {}, u/max|u| {}; \
+         observed orders c {}, u {}",
+        dt / 2.0,
+        dt / 4.0,
+        sci(ec),
+        sci(eu),
+        fixed(&oc),
+        fixed(&ou)
+    );
+    for o in oc.iter().chain(&ou) {
+        assert!(
+            (o - design as f64).abs() <= 0.3,
+            "{name}: observed order {o} vs design {design}"
+        );
+    }
+    assert!(
+        ec[2] > 1e-9 && eu[2] > 1e-9,
+        "{name}: errors too small to measure"
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

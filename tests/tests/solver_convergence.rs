@@ -2,7 +2,7 @@
 //! fixed N: observed orders from errors at dt, dt/2, dt/4.
 
 use porodrop_tests::convergence_setup as setup;
-use porodrop_tests::{fixed, integrate, max_diff, observed_orders, sci, step_halving_errors};
+use porodrop_tests::{check_orders, integrate, max_diff, step_halving_errors};
 use solver::scheme::imex_tableaux;
 use solver::{Model, State};
 
@@ -19,31 +19,6 @@ fn reference(model: &Model, s0: &State) -> State {
 
 fn errors(model: &Model, s0: &State, r: &State, name: &str, dt: f64) -> (Vec<f64>, Vec<f64>) {
     step_halving_errors(model, s0, r, name, dt, T_END)
-}
-
-fn check_orders(name: &str, design: u32, dt: f64, ec: &[f64], eu: &[f64]) {
-    let (oc, ou) = (observed_orders(ec), observed_orders(eu));
-    println!(
-        "{name} (design order {design}), dt = {dt}, {}, {}: errors c {}, u/max|u| {}; \
-         observed orders c {}, u {}",
-        dt / 2.0,
-        dt / 4.0,
-        sci(ec),
-        sci(eu),
-        fixed(&oc),
-        fixed(&ou)
-    );
-    for o in oc.iter().chain(&ou) {
-        assert!(
-            (o - design as f64).abs() <= 0.3,
-            "{name}: observed order {o} vs design {design}"
-        );
-    }
-    // Errors well above the reference's error and round-off.
-    assert!(
-        ec[2] > 1e-9 && eu[2] > 1e-9,
-        "{name}: errors too small to measure"
-    );
 }
 
 #[test]

@@ -3,9 +3,7 @@
 //! the φ-functions used by ETDRK4.
 
 use porodrop_tests::convergence_setup as setup;
-use porodrop_tests::{
-    fixed, integrate, max_abs, max_diff, model, observed_orders, sci, step_halving_errors,
-};
+use porodrop_tests::{check_orders, integrate, max_abs, max_diff, model, step_halving_errors};
 use solver::driver::{run, RunConfig};
 use solver::linalg::Dense;
 use solver::scheme::etd::{phi_functions, phi_functions_augmented};
@@ -128,24 +126,7 @@ fn higher_order_schemes_converge_at_their_design_order() {
             .unwrap()
             .order;
         let (ec, eu) = errors(&model, &s0, &r, name, dt);
-        let (oc, ou) = (observed_orders(&ec), observed_orders(&eu));
-        println!(
-            "{name} (design order {design}), dt = {dt}, {}, {}: errors c {}, u/max|u| {}; \
-             observed orders c {}, u {}",
-            dt / 2.0,
-            dt / 4.0,
-            sci(&ec),
-            sci(&eu),
-            fixed(&oc),
-            fixed(&ou)
-        );
-        for o in oc.iter().chain(&ou) {
-            assert!(
-                (o - design as f64).abs() <= 0.3,
-                "{name}: observed order {o} vs design {design}"
-            );
-        }
-        assert!(ec[2] > 1e-9 && eu[2] > 1e-9, "{name}: errors too small");
+        check_orders(name, design, dt, &ec, &eu);
     }
 }
 
