@@ -1,7 +1,7 @@
 //! # porodrop solver
 //!
 //! The numerical core: a Chebyshev–Lobatto [`grid`], the validated model
-//! [`params`], the reduced two-field [`model`] of `shared/design/model.md`,
+//! [`params`], the reduced two-field [`model`] of `docs/model.md`,
 //! the time [`scheme`]s (the paper's Appendix A scheme and IMEX schemes),
 //! [`stability`] of the homogeneous steady state, the run [`driver`],
 //! [`diagnostics`] and the Fourier-mode classifier [`spectrum`].

@@ -1,9 +1,9 @@
-//! The reduced model of `shared/design/model.md`: two evolving fields
+//! The reduced model of `docs/model.md`: two evolving fields
 //! `(u, c)` and one linear boundary-value problem for the advection velocity
 //! `w = v - U`.
 //!
 //! Mechanics (exact rewriting of the paper's eqs. (a)–(c) and its boundary
-//! conditions, see model.md):
+//! conditions, see `docs/model.md`):
 //!
 //! ```text
 //!   η_eff w'' - b w = E u'' + T(c)' - γ J,   w(0) = w(L) = 0,

@@ -1,4 +1,4 @@
-//! The reduced mechanics of `model.md` against the paper's monolithic
+//! The reduced mechanics of `docs/model.md` against the paper's monolithic
 //! collocation system for `(u, U, v, p)`, and the rank of that system.
 
 use porodrop_tests::{max_abs, max_diff, model};
