@@ -265,44 +265,133 @@ impl Grid {
 mod tests {
     use super::*;
 
-    fn poly(x: f64, deg: usize) -> (f64, f64, f64) {
-        // p = (x/L-ish) monomial on the reference variable, with derivatives.
-        let d = deg as f64;
-        let p = x.powi(deg as i32);
-        let dp = if deg >= 1 {
-            d * x.powi(deg as i32 - 1)
-        } else {
-            0.0
-        };
-        let ddp = if deg >= 2 {
-            d * (d - 1.0) * x.powi(deg as i32 - 2)
-        } else {
-            0.0
-        };
-        (p, dp, ddp)
+    /// `T_k` and its first two derivatives at the ascending reference node
+    /// `t_j = cos(φ_j)`, `φ_j = π (n - j) / n`, from the angle alone: the
+    /// multiple `k φ_j` is reduced modulo `2π` in integers first, so every
+    /// value has a relative error of a few ulp whatever `k` (evaluating
+    /// `t_j^k` or `cos(k φ_j)` in floating point would add an input error
+    /// growing like `k`).
+    fn chebyshev_t(k: usize, j: usize, n: usize) -> (f64, f64, f64) {
+        let m = (k * (n - j)) % (2 * n);
+        let (kphi, phi) = (PI * m as f64 / n as f64, PI * (n - j) as f64 / n as f64);
+        let kf = k as f64;
+        let t = kphi.cos();
+        if j == 0 || j == n {
+            // T_k'(±1) = (±1)^{k+1} k², T_k''(±1) = (±1)^k k² (k² - 1) / 3.
+            let s = if j == n || k % 2 == 0 { 1.0 } else { -1.0 };
+            let s1 = if j == n || k % 2 == 1 { 1.0 } else { -1.0 };
+            return (t, s1 * kf * kf, s * kf * kf * (kf * kf - 1.0) / 3.0);
+        }
+        let (x, sin_phi) = (phi.cos(), phi.sin());
+        let d1 = kf * kphi.sin() / sin_phi;
+        // Chebyshev's equation (1 - x²) T'' = x T' - k² T, with 1 - x² = sin²φ.
+        let d2 = (x * d1 - kf * kf * t) / (sin_phi * sin_phi);
+        (t, d1, d2)
     }
 
+    /// Round-off of Chebyshev differentiation on every polynomial the grid
+    /// represents, degrees 0 … N-1 (the basis `T_k`, `‖T_k‖∞ = 1`), up to
+    /// N = 257.
+    ///
+    /// Error model. With trigonometric node differences and negative-sum
+    /// diagonals (Baltensperger & Trummer 2003) every entry of `D1` is
+    /// accurate to a few ulp, the diagonal to the rounding of its row sum,
+    /// `≤ γ_N Σ_j |D_ij|` (`γ_N = N ε`, recursive summation), and `D2`'s
+    /// entries, `D2_ij = 2 D_ij (D_ii - 1/(t_i - t_j))`, carry the absolute
+    /// error of `D_ii` into every entry of the row. The product `D f` adds
+    /// `γ_N Σ_j |D_ij| |f_j|`. So, per node `i` (`|D1|_i = Σ_j |D1_ij|`),
+    ///
+    /// `|fl(D1 f)_i - f'(x_i)| ≤ K ε Σ_j |D1_ij| (|f_j| + |f_i|)`,
+    /// `|fl(D2 f)_i - f''(x_i)| ≤ K ε [Σ_j |D2_ij| (|f_j| + |f_i|) + 2 |D1|_i Σ_j |D1_ij| |f_j|]`,
+    ///
+    /// with `K = 2N + 8` (the two `γ_N` and a few ulp per entry);
+    /// a bound of size `ε N ‖D‖∞ ‖f‖∞` with `‖D1‖∞ = n²` and
+    /// `‖D2‖∞ → n⁴/3` on `[-1, 1]` (`n = N - 1`; both asserted below): the
+    /// known `ε n²` / `ε n⁴` growth of Chebyshev differentiation (Don &
+    /// Solomonoff 1995) times the summation factor `N`. That factor is real
+    /// for the worst degree: at the ends `T_k` alternates in sign like the
+    /// row of `D`, every term of the sum has one sign, and the measured
+    /// worst error grows like `ε N n²` (printed: worst error / (ε n²) up to
+    /// 0.3 N–0.7 N for even n, and at most 30 % of the bound `K` per node).
+    /// For a smooth function the terms cancel and the error stays
+    /// `O(ε n²)` (`tests/tests/hard_cases.rs`, differentiation at large N).
+    /// A matrix built without the two devices has entry errors up to
+    /// `ε n²` relative (neighbouring nodes `1 - cos θ`), which this bound
+    /// rejects. The test can fail the other way too: degree N (which the
+    /// grid aliases to N - 2) is far outside the bound.
     #[test]
-    fn differentiation_is_exact_on_polynomials_below_degree_n() {
-        for &npts in &[8usize, 17, 32, 64] {
+    fn differentiation_round_off_follows_the_known_growth_for_every_degree() {
+        let eps = f64::EPSILON;
+        for &npts in &[8usize, 9, 17, 32, 33, 64, 128, 257] {
             let g = Grid::new(npts, 2.0).unwrap();
-            // shift to [-1, 1] reference variable s = x - 1
-            for deg in 0..npts {
-                let f: Vec<f64> = g.x_um.iter().map(|&x| poly(x - 1.0, deg).0).collect();
+            let n = npts - 1;
+            let nf = n as f64;
+            let k_sum = 2.0 * npts as f64 + 8.0;
+            let row = |d: &Dense| {
+                (0..npts)
+                    .map(|i| (0..npts).map(|j| d[(i, j)].abs()).sum::<f64>())
+                    .fold(0.0, f64::max)
+            };
+            let (r1, r2) = (row(&g.d1), row(&g.d2));
+            assert!(
+                (r1 - nf * nf).abs() <= 1e-9 * nf * nf,
+                "N {npts}: ‖D1‖∞ = {r1:e}"
+            );
+            assert!(
+                r2 <= nf.powi(4) / 3.0 * (1.0 + 1e-9),
+                "N {npts}: ‖D2‖∞ = {r2:e}"
+            );
+            let (mut w1, mut w2, mut u1, mut u2) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for k in 0..npts {
+                let vals: Vec<(f64, f64, f64)> = (0..npts).map(|j| chebyshev_t(k, j, n)).collect();
+                let f: Vec<f64> = vals.iter().map(|v| v.0).collect();
                 let d1 = g.d1.apply(&f);
                 let d2 = g.d2.apply(&f);
-                let scale = (deg.max(1) as f64).powi(4);
-                let tol = 64.0 * f64::EPSILON * (npts * npts) as f64 * scale;
-                for (j, &x) in g.x_um.iter().enumerate() {
-                    let (_, dp, ddp) = poly(x - 1.0, deg);
-                    assert!((d1[j] - dp).abs() <= tol, "D1 N={npts} deg={deg}");
+                for i in 0..npts {
+                    let scale = |d: &Dense| {
+                        (0..npts)
+                            .map(|j| d[(i, j)].abs() * (f[j].abs() + f[i].abs()))
+                            .sum::<f64>()
+                    };
+                    // D2_ij = 2 D_ij (D_ii - 1/(t_i - t_j)) carries the absolute
+                    // error of D_ii (≤ γ_N Σ_j |D_ij|) into every entry of the row.
+                    let d1_row: f64 = (0..npts).map(|j| g.d1[(i, j)].abs()).sum();
+                    let d1_f: f64 = (0..npts).map(|j| g.d1[(i, j)].abs() * f[j].abs()).sum();
+                    let (s1, s2) = (scale(&g.d1), scale(&g.d2) + 2.0 * d1_row * d1_f);
+                    let (e1, e2) = ((d1[i] - vals[i].1).abs(), (d2[i] - vals[i].2).abs());
+                    w1 = w1.max(e1 / (eps * nf * nf));
+                    w2 = w2.max(e2 / (eps * nf.powi(4)));
+                    u1 = u1.max(e1 / (eps * s1));
+                    u2 = u2.max(e2 / (eps * s2));
                     assert!(
-                        (d2[j] - ddp).abs() <= tol * (npts * npts) as f64,
-                        "D2 N={npts} deg={deg}: {} vs {ddp}",
-                        d2[j]
+                        e1 <= k_sum * eps * s1,
+                        "D1 N {npts} T_{k} node {i}: {e1:e} > {:e}",
+                        k_sum * eps * s1
+                    );
+                    assert!(
+                        e2 <= k_sum * eps * s2,
+                        "D2 N {npts} T_{k} node {i}: {e2:e} > {:e}",
+                        k_sum * eps * s2
                     );
                 }
             }
+            println!(
+                "N {npts}: ‖D1‖∞/n² {:.3}, ‖D2‖∞/n⁴ {:.3}; worst error / (ε n²) D1 {w1:.2}, \
+                 / (ε n⁴) D2 {w2:.2}; worst error / (ε Σ|D||f|) D1 {u1:.2}, D2 {u2:.2} \
+                 (bound {k_sum})",
+                r1 / (nf * nf),
+                r2 / nf.powi(4)
+            );
+            // Degree N is not represented: its derivative is missed by O(n²).
+            let f: Vec<f64> = (0..npts).map(|j| chebyshev_t(npts, j, n).0).collect();
+            let d1 = g.d1.apply(&f);
+            let miss = (0..npts)
+                .map(|j| (d1[j] - chebyshev_t(npts, j, n).1).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                miss > 1e6 * k_sum * eps * r1,
+                "N {npts}: degree N passes ({miss:e})"
+            );
         }
     }
 

@@ -11,10 +11,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
-    /// Number of Chebyshev–Lobatto nodes `N` (paper: 120).
+    /// Number of Chebyshev–Lobatto nodes `N` (paper: 120). The time step is
+    /// not a model parameter: it is `run.dt_s` of the scene
+    /// (`solver::scene::RunSpec`; the paper's Appendix A uses 0.001 s).
     pub n: usize,
-    /// Time step `Δt` (s) of fixed-step schemes (paper: 0.001).
-    pub dt_s: f64,
     /// Regulator diffusion `D_c` (µm²/s) (paper: 200).
     pub diffusion_um2_s: f64,
     /// Droplet length `L` (µm) (paper: 125).
@@ -46,7 +46,6 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             n: 120,
-            dt_s: 1e-3,
             diffusion_um2_s: 200.0,
             length_um: 125.0,
             rho_g: 0.5,
@@ -110,7 +109,6 @@ impl Params {
                 reason: "more than 1024 nodes is beyond what dense operators here support",
             });
         }
-        positive("dt_s", self.dt_s)?;
         positive("diffusion_um2_s", self.diffusion_um2_s)?;
         positive("length_um", self.length_um)?;
         if !(self.rho_g.is_finite() && self.rho_g > 0.0 && self.rho_g < 1.0) {
@@ -184,29 +182,55 @@ mod tests {
         assert_eq!(Params::from_toml(&p.to_toml()).unwrap(), p);
     }
 
+    /// Every range check: the error is `InvalidParameter` for exactly that
+    /// field, and its message has the documented shape
+    /// ``invalid parameter `FIELD` = VALUE: REASON`` (field and value in
+    /// full, so that a needle like `n` cannot match by accident).
     #[test]
     fn each_invalid_value_is_named() {
-        let cases: &[(&str, &str)] = &[
-            ("rho_g = 1.0", "rho_g"),
-            ("rho_g = 0.0", "rho_g"),
-            ("diffusion_um2_s = 0.0", "diffusion_um2_s"),
-            ("length_um = -3.0", "length_um"),
-            ("youngs_modulus = 0.0", "youngs_modulus"),
-            ("eta_g = -1.0", "eta_g"),
-            ("eta_f = 0.0", "eta_f"),
-            ("beta = -1e-4", "beta"),
-            ("gamma = -1e-5", "gamma"),
-            ("pe = -1.0", "pe"),
-            ("n = 3", "n"),
-            ("dt_s = 0.0", "dt_s"),
-            ("dt_s = nan", "dt_s"),
-            ("c0 = -0.5", "c0"),
+        let cases: &[(&str, &str, &str)] = &[
+            ("rho_g = 1.0", "rho_g", "1"),
+            ("rho_g = 0.0", "rho_g", "0"),
+            ("rho_g = nan", "rho_g", "NaN"),
+            ("diffusion_um2_s = 0.0", "diffusion_um2_s", "0"),
+            ("length_um = -3.0", "length_um", "-3"),
+            ("youngs_modulus = 0.0", "youngs_modulus", "0"),
+            ("eta_g = -1.0", "eta_g", "-1"),
+            ("eta_f = 0.0", "eta_f", "0"),
+            ("beta = -1e-4", "beta", "-0.0001"),
+            ("gamma = -1e-5", "gamma", "-0.00001"),
+            ("gamma = inf", "gamma", "inf"),
+            ("pe = -1.0", "pe", "-1"),
+            ("n = 3", "n", "3"),
+            ("n = 2000", "n", "2000"),
+            ("c0 = -0.5", "c0", "-0.5"),
+            ("t0 = nan", "t0", "NaN"),
         ];
-        for (text, field) in cases {
+        for (text, field, value) in cases {
             let e = Params::from_toml(text).unwrap_err();
+            match &e {
+                Error::InvalidParameter { field: f, .. } => assert_eq!(f, field, "{text}: {e}"),
+                other => panic!("{text}: expected InvalidParameter, got {other:?}"),
+            }
             let msg = e.to_string();
-            assert!(msg.contains(field), "{text}: {msg}");
+            let head = format!("invalid parameter `{field}` = {value}: ");
+            assert!(
+                msg.starts_with(&head),
+                "{text}: `{msg}` does not start with `{head}`"
+            );
+            assert!(msg.len() > head.len(), "{text}: no reason given: {msg}");
+            assert!(!msg.contains('\n'), "{text}: more than one line: {msg}");
         }
+    }
+
+    /// The time step is not a parameter (it is `run.dt_s`): a `dt_s` under
+    /// `[params]` is rejected by name instead of being silently ignored.
+    #[test]
+    fn a_time_step_among_the_parameters_is_rejected() {
+        let e = Params::from_toml("dt_s = 0.01").unwrap_err();
+        assert!(matches!(e, Error::Config(_)), "{e:?}");
+        let msg = e.to_string();
+        assert!(msg.contains("unknown field `dt_s`"), "{msg}");
     }
 
     #[test]
@@ -214,7 +238,7 @@ mod tests {
         let e = Params::from_toml("viscosity = 3.0")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("viscosity"), "{e}");
+        assert!(e.contains("unknown field `viscosity`"), "{e}");
         assert!(Params::from_toml("pe = ").is_err());
         assert!(Params::from_toml("pe = \"six\"").is_err());
     }

@@ -192,39 +192,83 @@ mod tests {
         assert_eq!(Scene::from_toml(&s.to_toml()).unwrap(), s);
     }
 
+    /// Every error names its key in full and has the documented shape: a
+    /// range error is ``invalid parameter `KEY` = VALUE: REASON`` (nested
+    /// keys with their table, `run.dt_s`), an unknown key is serde's
+    /// ``unknown field `KEY` ``, an unknown scheme ``unknown scheme `NAME` ``.
     #[test]
     fn errors_name_the_key() {
-        for (extra, key) in [
-            ("[params]\neta_g = -1.0\n", "eta_g"),
-            ("[initial]\nnoise = 1.0\n", "noise"),
+        for (extra, expected) in [
+            (
+                "[params]\neta_g = -1.0\n",
+                "invalid parameter `eta_g` = -1: ",
+            ),
+            ("[initial]\nnoise = 1.0\n", "unknown field `noise`"),
+            (
+                "[initial]\nantisymmetric_amplitude = 0.9\n",
+                "invalid parameter `initial.antisymmetric_amplitude` = 0.9: ",
+            ),
             (
                 "[record]\nfield_points = 1\nfield_sample_s = 1.0\n",
-                "field_points",
+                "invalid parameter `record.field_points` = 1: ",
             ),
-            ("[bogus]\nx = 1\n", "bogus"),
+            (
+                "[record]\nfield_points = 8\nfield_sample_s = 0.75\n",
+                "invalid parameter `record.field_sample_s` = 0.75: ",
+            ),
+            ("[bogus]\nx = 1\n", "unknown field `bogus`"),
         ] {
             let e = Scene::from_toml(&format!("{OK}{extra}"))
                 .unwrap_err()
                 .to_string();
-            assert!(e.contains(key), "{e}");
+            assert!(e.contains(expected), "{extra}: `{e}` lacks `{expected}`");
         }
-        let e = Scene::from_toml(&OK.replace("0.05", "-1.0"))
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("dt_s"), "{e}");
+        for (from, to, expected) in [
+            (
+                "dt_s = 0.05",
+                "dt_s = -1.0",
+                "invalid parameter `run.dt_s` = -1: ",
+            ),
+            (
+                "dt_s = 0.05",
+                "dt_s = 0.75",
+                "invalid parameter `run.dt_s` = 0.75: ",
+            ),
+            (
+                "t_end_s = 10.0",
+                "t_end_s = 0.0",
+                "invalid parameter `run.t_end_s` = 0: ",
+            ),
+            (
+                "sample_s = 0.5",
+                "sample_s = inf",
+                "invalid parameter `run.sample_s` = inf: ",
+            ),
+        ] {
+            let e = Scene::from_toml(&OK.replace(from, to))
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with(expected), "{to}: `{e}` lacks `{expected}`");
+        }
         let e = Scene::from_toml(
             &OK.to_string()
                 .replace("[run]\n", "[run]\nscheme = \"rk99\"\n"),
         )
         .unwrap_err()
         .to_string();
-        assert!(e.contains("rk99"), "{e}");
-        for bad in ["rtol = 0.0", "rtol = 2.0", "atol = -1e-9", "atol = nan"] {
+        assert!(e.starts_with("unknown scheme `rk99` (known: "), "{e}");
+        for (bad, value) in [
+            ("rtol = 0.0", "0"),
+            ("rtol = 2.0", "2"),
+            ("atol = -1e-9", "-0.000000001"),
+            ("atol = nan", "NaN"),
+        ] {
             let key = bad.split(' ').next().unwrap();
             let e = Scene::from_toml(&OK.replace("[run]\n", &format!("[run]\n{bad}\n")))
                 .unwrap_err()
                 .to_string();
-            assert!(e.contains(&format!("run.{key}")), "{bad}: {e}");
+            let expected = format!("invalid parameter `run.{key}` = {value}: ");
+            assert!(e.starts_with(&expected), "{bad}: `{e}` lacks `{expected}`");
         }
     }
 }
