@@ -126,7 +126,7 @@ pub fn run_all(ctx: &Ctx) -> Result<(), FigError> {
             println!("{}", head(true));
         }
         for c in mine {
-            let ours = report::read_summary(&crate::figs::common::data_root(), &c.summary)
+            let ours = report::read_summary(&crate::figs::common::data_root(), &c.summary)?
                 .and_then(|s| report::lookup(&s, &c.key))
                 .or_else(|| o.numbers.get(&c.key).copied());
             let row = report::judge(c, ours);

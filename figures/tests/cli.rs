@@ -17,14 +17,24 @@ fn run(args: &[&str]) -> Output {
     Command::new(porodrop()).args(args).output().unwrap()
 }
 
-/// Assert a clean failure: exit code != 0, stderr names `needle`, no panic.
-fn fails_naming(out: &Output, needle: &str) {
+/// The prefix of every error line of `porodrop` (`figures::cli::main`).
+const PREFIX: &str = "porodrop: error: ";
+
+/// Assert a clean failure of one of porodrop's own checks: exit code 2,
+/// no panic, and stderr is exactly one line `porodrop: error: …` containing
+/// `expected` — the full key in backticks with its value (e.g.
+/// ``invalid parameter `n` = 4: ``), not a needle any message contains.
+fn fails_with_line(out: &Output, expected: &str) {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "succeeded: {err}");
     assert!(!err.contains("panicked"), "panic: {err}");
+    assert_eq!(out.status.code(), Some(2), "exit code: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "not one line: {err}");
+    assert!(lines[0].starts_with(PREFIX), "not `{PREFIX}…`: {err}");
     assert!(
-        err.contains(needle),
-        "stderr does not name `{needle}`: {err}"
+        lines[0].contains(expected),
+        "stderr lacks `{expected}`: {err}"
     );
 }
 
@@ -34,54 +44,128 @@ fn invalid_parameters_are_named_and_leave_no_file() {
     let out = dir.path().join("run.parquet");
     let o = out.to_str().unwrap();
     let cases: &[(&[&str], &str)] = &[
-        (&["simulate", "--n", "4", "--out", o], "n"),
-        (&["simulate", "--gamma", "-1e-5", "--out", o], "gamma"),
-        (&["simulate", "--pe", "-2", "--out", o], "pe"),
-        (&["simulate", "--dt", "0", "--out", o], "dt_s"),
-        (&["simulate", "--dt", "-0.1", "--out", o], "dt_s"),
-        (&["simulate", "--t-end", "-5", "--out", o], "t_end_s"),
-        (&["simulate", "--scheme", "rk99", "--out", o], "rk99"),
+        (
+            &["simulate", "--n", "4", "--out", o],
+            "invalid parameter `n` = 4: ",
+        ),
+        (
+            &["simulate", "--n", "5000", "--out", o],
+            "invalid parameter `n` = 5000: ",
+        ),
+        (
+            &["simulate", "--gamma", "-1e-5", "--out", o],
+            "invalid parameter `gamma` = -0.00001: ",
+        ),
+        (
+            &["simulate", "--pe", "-2", "--out", o],
+            "invalid parameter `pe` = -2: ",
+        ),
+        (
+            &["simulate", "--dt", "0", "--out", o],
+            "invalid parameter `run.dt_s` = 0: ",
+        ),
+        (
+            &["simulate", "--dt", "-0.1", "--out", o],
+            "invalid parameter `run.dt_s` = -0.1: ",
+        ),
+        (
+            &["simulate", "--t-end", "-5", "--out", o],
+            "invalid parameter `run.t_end_s` = -5: ",
+        ),
+        (
+            &["simulate", "--sample", "0", "--out", o],
+            "invalid parameter `run.sample_s` = 0: ",
+        ),
+        (
+            &["simulate", "--scheme", "rk99", "--out", o],
+            "unknown scheme `rk99` (known: ",
+        ),
         (
             &["simulate", "--noise", "0.9", "--out", o],
-            "antisymmetric_amplitude",
+            "invalid parameter `initial.antisymmetric_amplitude` = 0.9: ",
         ),
-        (&["simulate", "--out", "x.csv"], ".parquet"),
-        (&["simulate", "--pe", "six"], "six"),
-        (&["stability", "--n", "2"], "n"),
+        (
+            &["simulate", "--out", "x.csv"],
+            "--out x.csv: the output file must end in .parquet",
+        ),
+        (&["stability", "--n", "2"], "invalid parameter `n` = 2: "),
     ];
-    for (args, needle) in cases {
+    for (args, expected) in cases {
         let r = run(args);
-        fails_naming(&r, needle);
+        fails_with_line(&r, expected);
         assert!(!out.exists(), "{args:?} left {}", out.display());
     }
 }
 
+/// A value the argument parser cannot read: exit code 2, no panic, the
+/// flag and the value named. (The line count is clap's; see the CLI's own
+/// usage-error handling.)
+#[test]
+fn unparsable_flag_values_name_flag_and_value() {
+    for (args, flag, value) in [
+        (&["simulate", "--pe", "six"][..], "--pe", "six"),
+        (&["simulate", "--n", "4.5"][..], "--n", "4.5"),
+        (&["stability", "--gamma", "x"][..], "--gamma", "x"),
+    ] {
+        let r = run(args);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "panic: {err}");
+        assert!(
+            err.contains(&format!("'{value}'")) && err.contains(flag),
+            "{args:?}: stderr does not name {flag} and '{value}': {err}"
+        );
+    }
+}
+
+/// A scene file with a syntax error, an unknown key or an invalid value:
+/// one line naming the file and the key in full.
 #[test]
 fn bad_config_files_are_rejected() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.parquet");
-    for (text, needle) in [
-        ("[params\npe = 6", "TOML"),
-        ("[params]\nviscosity = 1.0\n", "viscosity"),
-        ("[params]\neta_g = -0.01\n", "eta_g"),
-        ("[params]\nrho_g = 1.5\n", "rho_g"),
-        ("[params]\ndiffusion_um2_s = 0.0\n", "diffusion_um2_s"),
+    let cfg = dir.path().join("scene.toml");
+    let cfg_s = cfg.to_str().unwrap().to_string();
+    for (text, expected) in [
+        (
+            "[params\npe = 6",
+            format!("{cfg_s}: invalid configuration: "),
+        ),
+        (
+            "[params]\nviscosity = 1.0\n",
+            "unknown field `viscosity`".into(),
+        ),
+        ("[params]\ndt_s = 0.01\n", "unknown field `dt_s`".into()),
+        (
+            "[params]\neta_g = -0.01\n",
+            format!("{cfg_s}: invalid parameter `eta_g` = -0.01: "),
+        ),
+        (
+            "[params]\nrho_g = 1.5\n",
+            format!("{cfg_s}: invalid parameter `rho_g` = 1.5: "),
+        ),
+        (
+            "[params]\ndiffusion_um2_s = 0.0\n",
+            format!("{cfg_s}: invalid parameter `diffusion_um2_s` = 0: "),
+        ),
     ] {
-        let cfg = dir.path().join("scene.toml");
         std::fs::write(&cfg, text).unwrap();
         let r = run(&[
             "simulate",
             "--config",
-            cfg.to_str().unwrap(),
+            &cfg_s,
             "--out",
             out.to_str().unwrap(),
         ]);
-        let needle = if needle == "TOML" {
-            "scene.toml"
-        } else {
-            needle
-        };
-        fails_naming(&r, needle);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{text}: {err}");
+        assert!(!err.contains("panicked"), "panic: {err}");
+        assert!(err.starts_with(PREFIX), "{text}: {err}");
+        assert!(
+            err.contains(&expected),
+            "{text}: stderr lacks `{expected}`: {err}"
+        );
+        assert!(err.contains(&cfg_s), "{text}: the file is not named: {err}");
         assert!(!out.exists());
     }
 }
@@ -107,11 +191,27 @@ fn a_step_that_blows_up_stops_with_time_and_cause() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    fails_naming(&r, "blew up at t =");
-    assert_eq!(r.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "not one line: {err}");
+    assert!(
+        lines[0].starts_with("porodrop: error: run blew up at t = "),
+        "{err}"
+    );
+    // The time is a number within the run, and a cause follows it.
+    let rest = &lines[0]["porodrop: error: run blew up at t = ".len()..];
+    let (t, cause) = rest.split_once(" s: ").expect("`<t> s: <cause>`");
+    let t: f64 = t.parse().unwrap_or_else(|e| panic!("time `{t}`: {e}"));
+    assert!(t > 0.0 && t <= 2000.0, "{t}");
+    assert!(!cause.trim().is_empty(), "no cause: {err}");
     assert!(!out.exists(), "a blown-up run wrote its output");
 }
 
+/// A good run writes both Parquet files and its summary as JSON on stdout;
+/// `stability --json` gives the critical Péclet numbers. The JSON is parsed
+/// and its numbers checked against what the run must have done.
 #[test]
 fn a_good_run_writes_parquet_and_json() {
     let dir = tempfile::tempdir().unwrap();
@@ -132,23 +232,27 @@ fn a_good_run_writes_parquet_and_json() {
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(out.exists());
     assert!(dir.path().join("run_fields.parquet").exists());
-    let v: serde_json_value::Value = serde_json_value::from_slice(&r.stdout);
-    assert!(v.contains("\"steps\":400"), "{}", v.0);
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not JSON ({e}): {}",
+            String::from_utf8_lossy(&r.stdout)
+        )
+    });
+    // The default step is 0.05 s (`solver::scene::RunSpec`): 20 s is 400 steps.
+    assert_eq!(v["steps"].as_u64(), Some(400), "{v}");
+    assert_eq!(v["dt_s"].as_f64(), Some(0.05), "{v}");
     let s = run(&["stability", "--n", "24", "--json"]);
-    assert!(s.status.success());
-    let text = String::from_utf8_lossy(&s.stdout);
-    assert!(text.contains("\"pe_cr\""), "{text}");
-}
-
-/// Minimal JSON check without another dependency: the raw text.
-mod serde_json_value {
-    pub struct Value(pub String);
-    impl Value {
-        pub fn contains(&self, s: &str) -> bool {
-            self.0.contains(s)
-        }
-    }
-    pub fn from_slice(b: &[u8]) -> Value {
-        Value(String::from_utf8_lossy(b).to_string())
-    }
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&s.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not JSON ({e}): {}",
+            String::from_utf8_lossy(&s.stdout)
+        )
+    });
+    let pe_cr = v["pe_cr"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no number `pe_cr`: {v}"));
+    // The onset at γ = 1e-5 lies between 5 and 6 (Pe_cr = 5.16 at N 48; the
+    // paper's 5.5), so a wrong sign or unit would fall outside.
+    assert!(pe_cr > 5.0 && pe_cr < 6.0, "{v}");
 }
