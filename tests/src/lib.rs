@@ -223,6 +223,143 @@ pub fn check_orders(name: &str, design: u32, dt: f64, ec: &[f64], eu: &[f64]) {
     );
 }
 
+/// Worst-case round-off per step in the total regulator `Q = ∫c dx`, in
+/// units of `ε · Q · max|c| / c0`, for the scheme `name` on `n` nodes.
+///
+/// Every scheme conserves `Q` exactly in exact arithmetic (the flux-form
+/// right-hand side has `qᵀ F(c) = 0` for any `c`, and the implicit operators
+/// preserve `qᵀ`), so only the roundings that form the new `c` change it.
+/// Counting each rounded term of the new `c` as at most one ulp of its
+/// magnitude (the standard summation bound `γ_k = k ε` for a `k`-term sum):
+/// - the dense implicit solve or exponential (a precomputed `N × N` matrix
+///   times a vector): `N` terms;
+/// - IMEX RK (also the linearised variants): `y_n + dt Σ_j b_j K_j`, `s + 1`
+///   terms (`s` stages, `Σ b_j = 1`, `dt |K_j| ≪ |y_n|`);
+/// - SBDF-q: the history `Σ_{j≥1} α_j c_{n+1-j} / α_0` (q terms of total
+///   weight `Σ_{j≥1} |α_j| / α_0`, 4.1 for SBDF4) and the q extrapolated
+///   explicit terms;
+/// - ETDRK4: four stage terms after the exponential;
+/// - the paper's Euler step: 2 terms after its solve.
+///
+/// Worst case, every rounding of every step has the same sign, so the bound
+/// on the relative drift after `M` steps is `M ε units(max|c|/c0)`
+/// ([`regulator_drift_bound`]); random signs would give `√M` instead, but
+/// the measured drifts grow faster than `√M` (a systematic part), so the
+/// linear bound is the safe one.
+pub fn round_off_units_per_step(name: &str, n: usize) -> f64 {
+    use solver::scheme::{imex_tableau, info, multistep, Family};
+    let info = info(name).unwrap_or_else(|| panic!("unknown scheme {name}"));
+    let n = n as f64;
+    match info.family {
+        Family::ImexRk | Family::Linearised => {
+            let base = solver::scheme::linearised_schemes()
+                .into_iter()
+                .find(|l| l.0 == name)
+                .map_or(name, |l| l.1);
+            let t = imex_tableau(base).unwrap().unwrap();
+            n + t.stages as f64 + 1.0
+        }
+        Family::Multistep => {
+            let t = multistep::tables()
+                .into_iter()
+                .find(|t| t.name == name)
+                .unwrap();
+            let q = t.order as f64;
+            let hist: f64 = t.alpha[1..].iter().map(|a| a.abs()).sum::<f64>() / t.alpha[0];
+            n + q * hist + q
+        }
+        Family::Exponential => n + 4.0,
+        Family::Paper => n + 2.0,
+    }
+}
+
+/// Worst-case relative drift of the total regulator after `steps` steps of
+/// `scheme` on `n` nodes with `max|c| / c0 <= c_ratio`: `steps ε units
+/// c_ratio` ([`round_off_units_per_step`]).
+pub fn regulator_drift_bound(scheme: &str, n: usize, steps: u64, c_ratio: f64) -> f64 {
+    steps as f64 * f64::EPSILON * round_off_units_per_step(scheme, n) * c_ratio
+}
+
+/// One expected key number: its committed value, the largest deviation
+/// accepted and where that tolerance comes from.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Expected {
+    /// The committed value (from a run whose numbers were checked; see the file's header).
+    pub value: f64,
+    /// Largest accepted `|ours - value|`, in the key's unit (absolute).
+    pub tol: f64,
+    /// Where `tol` comes from: the number's error estimate and the factor on it.
+    pub basis: String,
+}
+
+/// The committed expected numbers `tests/expected/<name>.toml`: a table per
+/// key with `value`, `tol` and `basis` ([`Expected`]).
+pub fn expected_numbers(name: &str) -> std::collections::BTreeMap<String, Expected> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("expected")
+        .join(format!("{name}.toml"));
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let table: std::collections::BTreeMap<String, Expected> =
+        toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    for (k, e) in &table {
+        assert!(
+            e.value.is_finite() && e.tol.is_finite() && e.tol >= 0.0 && !e.basis.trim().is_empty(),
+            "{}: `{k}` needs a finite value, a tolerance >= 0 and its basis",
+            path.display()
+        );
+    }
+    table
+}
+
+/// Compare key numbers with `tests/expected/<name>.toml`: every expected
+/// key must be present in `ours` and within its tolerance; all failures at
+/// once, each with its tolerance's basis. Keys of `ours` not in the file are
+/// ignored (the file lists what is guarded). Returns the number of keys
+/// checked.
+///
+/// Unlike a rounded text snapshot, a number next to a rounding boundary does
+/// not flip on a change far below its error, and a number far from one does
+/// not hide a change far above it: each key has its own tolerance.
+pub fn check_numbers(
+    name: &str,
+    ours: &std::collections::BTreeMap<String, f64>,
+) -> std::result::Result<usize, String> {
+    let expected = expected_numbers(name);
+    let mut failures = Vec::new();
+    for (k, e) in &expected {
+        match ours.get(k) {
+            None => failures.push(format!("`{k}`: missing (expected {})", e.value)),
+            Some(&v) => {
+                let d = (v - e.value).abs();
+                // `!(d <= tol)` so that a NaN fails.
+                if !(d <= e.tol) {
+                    failures.push(format!(
+                        "`{k}` = {v:.12e}, expected {:.12e} ± {:.3e} (off by {d:.3e}; tolerance: {})",
+                        e.value, e.tol, e.basis
+                    ));
+                }
+            }
+        }
+    }
+    if failures.is_empty() {
+        Ok(expected.len())
+    } else {
+        Err(format!(
+            "{name}: {} of {} key numbers drifted (tests/expected/{name}.toml):\n{}",
+            failures.len(),
+            expected.len(),
+            failures.join("\n")
+        ))
+    }
+}
+
+/// [`check_numbers`], panicking with its report on any failure.
+pub fn assert_numbers(name: &str, ours: &std::collections::BTreeMap<String, f64>) -> usize {
+    check_numbers(name, ours).unwrap_or_else(|e| panic!("{e}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,6 +379,32 @@ mod tests {
         // A pure exponential has no extrema: no answer.
         let e: Vec<f64> = t.iter().map(|&s| (0.01 * s).exp()).collect();
         assert!(growth_and_period(&t, &e).is_none());
+    }
+
+    #[test]
+    fn check_numbers_fails_outside_and_passes_inside_each_tolerance() {
+        use std::collections::BTreeMap;
+        let m = |v: &[(&str, f64)]| -> BTreeMap<String, f64> {
+            v.iter().map(|(k, x)| (k.to_string(), *x)).collect()
+        };
+        // tests/expected/selftest.toml: a = 1 ± 0.1, b = 100 ± 1.
+        assert_eq!(
+            check_numbers("selftest", &m(&[("a", 1.05), ("b", 99.5), ("c", 5.0)])),
+            Ok(2)
+        );
+        assert_eq!(
+            check_numbers("selftest", &m(&[("a", 0.9375), ("b", 101.0)])),
+            Ok(2)
+        );
+        for (bad, key) in [
+            (m(&[("a", 1.2), ("b", 100.0)]), "`a` = "),
+            (m(&[("a", 1.0), ("b", 101.5)]), "`b` = "),
+            (m(&[("a", f64::NAN), ("b", 100.0)]), "`a` = NaN"),
+            (m(&[("a", 1.0)]), "`b`: missing"),
+        ] {
+            let e = check_numbers("selftest", &bad).unwrap_err();
+            assert!(e.contains(key) && e.contains("1 of 2"), "{bad:?}: {e}");
+        }
     }
 
     #[test]
