@@ -1,7 +1,8 @@
 //! End to end: every figure target except the phase diagram (fig1, fig2,
 //! fig4, fig5, appendix_b) and the report, built once into a temporary data
 //! root (about 30 s of simulation on one core). Then: each target's key
-//! numbers as insta snapshots (rounded to what they mean physically); a
+//! numbers against `tests/expected/<target>.toml` (a tolerance per key from
+//! its error estimate; `porodrop_tests::assert_numbers`); a
 //! second build is all cache hits; every claim of `paper/claims.toml` whose
 //! target is registered is answered by a key of its summary; every Parquet
 //! file written has the provenance metadata and only columns documented in
@@ -11,6 +12,7 @@ use figures::figs::common::{Ctx, Outcome, DATA_DIR_ENV, FIGURE_DIR_ENV, REPORT_E
 use figures::figs::{report, FIGURES};
 use figures::io::read_parquet;
 use figures::targets::build_target;
+use porodrop_tests::assert_numbers;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -53,10 +55,6 @@ fn built() -> &'static Built {
     })
 }
 
-fn r(v: f64, step: f64) -> f64 {
-    (v / step).round() * step
-}
-
 #[test]
 fn second_build_is_all_cache_hits_with_equal_numbers() {
     let b = built();
@@ -74,23 +72,19 @@ fn second_build_is_all_cache_hits_with_equal_numbers() {
     }
 }
 
+/// Each figure's key numbers against `tests/expected/<figure>.toml`: a
+/// tolerance per key from that number's error estimate (the file states
+/// each basis), plus the bounds the claims rest on.
+#[test]
+fn fig1_stability_numbers() {
+    assert_numbers("fig1_stability", &built().first["fig1"].numbers);
+}
+
 #[test]
 fn fig2_key_numbers() {
     let n = &built().first["fig2"].numbers;
     assert!(n["symmetric_phase_max_speed_um_s"] < 0.05);
-    let text = format!(
-        "symmetric_period_s: {:.1}\nantisymmetric_period_s: {:.1}\nmax_droplet_speed_um_s: {:.2}\n\
-         symmetric_snapshot_max_w_um_s: {:.1}\nantisymmetric_snapshot_max_w_um_s: {:.1}\n\
-         t_symmetric_centre_high_s: {:.0}\nt_antisymmetric_left_high_s: {:.0}\n",
-        n["symmetric_period_s"],
-        n["antisymmetric_period_s"],
-        n["max_droplet_speed_um_s"],
-        n["symmetric_snapshot_max_w_um_s"],
-        n["antisymmetric_snapshot_max_w_um_s"],
-        n["t_symmetric_centre_high_s"],
-        n["t_antisymmetric_left_high_s"],
-    );
-    insta::assert_snapshot!("fig2_key_numbers", text);
+    assert_numbers("fig2", n);
 }
 
 #[test]
@@ -98,19 +92,11 @@ fn fig4_key_numbers() {
     let n = &built().first["fig4"].numbers;
     // The unperturbed Lyapunov continuation retraces the main run exactly.
     assert_eq!(n["continuation_retrace_um"], 0.0);
-    // Chaotic: individual trajectories are not robust, so only statistics
-    // and classes are snapshotted, coarsely.
-    let text = format!(
-        "mean_speed_um_s: {:.1}\nirregular (K >= 5): {}\nregular_excited_modes_k: {}\n\
-         regular_mean_speed_um_s: {:.2}\nlyapunov_positive: {}\nlyapunov_per_s (1 digit): {:.0e}\n",
-        n["mean_speed_um_s"],
-        n["excited_modes_k"] >= 5.0,
-        n["regular_excited_modes_k"],
-        n["regular_mean_speed_um_s"],
-        n.get("lyapunov_per_s").is_some_and(|l| *l > 0.0),
-        n.get("lyapunov_per_s").copied().unwrap_or(f64::NAN),
-    );
-    insta::assert_snapshot!("fig4_key_numbers", text);
+    // Chaotic: individual trajectories are not robust, so only the class,
+    // statistics and the exponent's sign are guarded (tolerances in the file).
+    assert!(n["excited_modes_k"] >= 5.0, "K = {}", n["excited_modes_k"]);
+    assert!(n.get("lyapunov_per_s").is_some_and(|l| *l > 0.0), "{n:?}");
+    assert_numbers("fig4", n);
 }
 
 #[test]
@@ -118,32 +104,12 @@ fn fig5_key_numbers() {
     let n = &built().first["fig5"].numbers;
     assert!(n["net_velocity_um_s"].abs() < 1e-3);
     assert!(n["mean_gel_velocity_um_s"].abs() < 1e-2);
-    let text = format!(
-        "gel_velocity_period_s: {:.1}\ngel_velocity_period_centre_s: {:.1}\n\
-         centre_to_boundary_rms_ratio: {:.2}\ncentre_boundary_correlation: {:.2}\n\
-         max_abs_gel_velocity_um_s: {:.2}\n",
-        n["gel_velocity_period_s"],
-        n["gel_velocity_period_centre_s"],
-        n["centre_to_boundary_rms_ratio"],
-        n["centre_boundary_correlation"],
-        n["max_abs_gel_velocity_um_s"],
-    );
-    insta::assert_snapshot!("fig5_key_numbers", text);
+    assert_numbers("fig5", n);
 }
 
 #[test]
 fn appendix_b_key_numbers() {
-    let n = &built().first["appendix_b"].numbers;
-    let text = format!(
-        "period_s: {:.1}\nlab_extent_um: {:.0}\nmin_dX_dx: {:.1}\nfolded_fraction: {:.2}\n\
-         moves_towards_high_c_fraction: {:.2}\n",
-        n["period_s"],
-        r(n["lab_extent_um"], 1.0),
-        n["min_dX_dx"],
-        n["folded_fraction"],
-        n["moves_towards_high_c_fraction"],
-    );
-    insta::assert_snapshot!("appendix_b_key_numbers", text);
+    assert_numbers("appendix_b", &built().first["appendix_b"].numbers);
 }
 
 #[test]
@@ -163,6 +129,7 @@ fn every_claim_of_a_built_target_is_answered() {
             continue;
         }
         let s = report::read_summary(&b.root.join("data"), &c.summary)
+            .unwrap_or_else(|e| panic!("claim {}: {e}", c.id))
             .unwrap_or_else(|| panic!("claim {}: no summary {}", c.id, c.summary));
         assert!(
             report::lookup(&s, &c.key).is_some(),

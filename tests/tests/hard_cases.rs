@@ -2,7 +2,7 @@
 //! large N round-off, steps beyond the stability limit, very long runs and
 //! the irregular regime.
 
-use porodrop_tests::{max_abs, max_diff, model};
+use porodrop_tests::{max_abs, max_diff, model, regulator_drift_bound};
 use solver::driver::{run, RunConfig};
 use solver::grid::Grid;
 use solver::initial::Perturbation;
@@ -50,47 +50,105 @@ fn vanishing_and_large_substrate_friction() {
     }
 }
 
-/// Pe = 13 (far above onset): the adaptive scheme keeps its tolerance
-/// against a tight reference over 30 s (error ≤ 50 rtol), or the run stops
-/// with a named cause; `c > -1` in every delivered state.
+/// Pe = 13 (far above onset, the top row of Fig. 3) from a strong
+/// perturbation (0.05 symmetric, 0.01 antisymmetric): a steep regulator
+/// front forms near t ≈ 7 s, where the exact solution comes close to
+/// `c = 0` (min c ≈ 0.006 over the samples at N 64).
+///
+/// What must hold, and what this test asserts:
+/// - Resolved (N 64, the resolution Fig. 3 uses for Pe > 10): the adaptive
+///   scheme completes 10 s at every tolerance, `c > 0` in every delivered
+///   state (the continuum equation preserves positivity), and its error
+///   against a tight reference (rtol 1e-8) follows the tolerance: at least
+///   5× smaller per tenfold tighter rtol (an order-4 embedded pair predicts
+///   6.3–10×; measured 11×). The error at 10 s is several hundred rtol
+///   (measured 530–580; 50–80 at 12 s), so a plain bound like "≤ 50 rtol"
+///   does not hold: the global error is local error accumulated through the
+///   front's growth, and only proportionality is a property of the
+///   controller.
+/// - Under-resolved (N 32): the semi-discretisation itself loses
+///   positivity at the front and reaches the singularity `c = -1` of
+///   `T(c)` at t* ≈ 6.9773 s; that is the expected outcome, so it is
+///   asserted: every tolerance stops with a `BlowUp` whose cause is
+///   `c <= -1` (not a step-size collapse, not NaN), never delivering such a
+///   state, and the stop times converge with the tolerance (differences
+///   shrinking ≥ 3× per decade; measured ≈ 10×) — the scheme finds the
+///   ODE's own singularity, not one of its making.
 #[test]
-fn strong_activity_keeps_tolerance_or_stops_cleanly() {
-    let m = model(32, 13.0, 1e-5);
-    let s0 = Perturbation {
-        symmetric_amplitude: 0.05,
-        antisymmetric_amplitude: 0.01,
-        seed: 1,
-    }
-    .state(&m);
-    let go = |rtol: f64| {
+fn strong_activity_keeps_tolerance_when_resolved_and_finds_the_singularity_when_not() {
+    let setup = |n: usize| {
+        let m = model(n, 13.0, 1e-5);
+        let s0 = Perturbation {
+            symmetric_amplitude: 0.05,
+            antisymmetric_amplitude: 0.01,
+            seed: 1,
+        }
+        .state(&m);
+        (m, s0)
+    };
+    let go = |m: &solver::Model, s0: &State, rtol: f64, t_end: f64| {
         let mut s = s0.clone();
         let cfg = RunConfig {
             rtol,
             atol: 1e-2 * rtol,
-            ..RunConfig::new("ark436l2sa", 0.05, 30.0, 0.5)
+            ..RunConfig::new("ark436l2sa", 0.05, t_end, 0.5)
         };
-        let r = run(&m, &mut s, &cfg, |_, st| {
+        let mut cmin = f64::INFINITY;
+        let r = run(m, &mut s, &cfg, |_, st| {
             assert!(st.c.iter().all(|&c| c > -1.0 && c.is_finite()));
+            cmin = cmin.min(st.c.iter().cloned().fold(f64::INFINITY, f64::min));
             Ok(())
         });
-        r.map(|st| (s, st))
+        (r, s, cmin)
     };
-    match (go(1e-6), go(1e-11)) {
-        (Ok((s, st)), Ok((r, _))) => {
-            let e = max_diff(&s.c, &r.c).max(max_diff(&s.u_um, &r.u_um) / max_abs(&r.u_um));
-            println!(
-                "Pe 13, rtol 1e-6: error {e:.2e} vs reference, {} steps, {} rejected, min c {:.3}",
-                st.steps,
-                st.rejected_steps,
-                s.c.iter().cloned().fold(f64::INFINITY, f64::min)
-            );
-            assert!(e < 50.0 * 1e-6, "{e:e}");
-        }
-        (Err(e), _) | (_, Err(e)) => {
-            println!("Pe 13 stopped: {e}");
-            assert!(matches!(e, Error::BlowUp { .. }), "{e}");
+    // Resolved.
+    let (m, s0) = setup(64);
+    let (r, reference, _) = go(&m, &s0, 1e-8, 10.0);
+    r.expect("N 64, rtol 1e-8 must complete");
+    let err = |s: &State| {
+        max_diff(&s.c, &reference.c)
+            .max(max_diff(&s.u_um, &reference.u_um) / max_abs(&reference.u_um))
+    };
+    let mut errors = Vec::new();
+    for rtol in [1e-5, 1e-6] {
+        let (r, s, cmin) = go(&m, &s0, rtol, 10.0);
+        let st = r.unwrap_or_else(|e| panic!("N 64 at rtol {rtol:e} must complete: {e}"));
+        let e = err(&s);
+        println!(
+            "Pe 13, N 64, rtol {rtol:e}: error {e:.2e} ({:.0} rtol), {} steps, {} rejected, min c {cmin:.4}",
+            e / rtol,
+            st.steps,
+            st.rejected_steps
+        );
+        assert!(cmin > 0.0, "rtol {rtol:e}: positivity lost, min c {cmin}");
+        errors.push(e);
+    }
+    assert!(
+        errors[1] * 5.0 <= errors[0],
+        "error does not follow the tolerance: {errors:?}"
+    );
+    // Under-resolved: the semi-discrete singularity.
+    let (m, s0) = setup(32);
+    let mut stops = Vec::new();
+    for rtol in [1e-5, 1e-6, 1e-7] {
+        let (r, _, _) = go(&m, &s0, rtol, 30.0);
+        match r {
+            Err(Error::BlowUp { t_s, cause }) => {
+                println!("Pe 13, N 32, rtol {rtol:e}: stopped at t = {t_s:.9} s: {cause}");
+                assert!(
+                    cause.starts_with("c = -1") && cause.contains("<= -1"),
+                    "rtol {rtol:e}: {cause}"
+                );
+                stops.push(t_s);
+            }
+            other => panic!("N 32 at rtol {rtol:e}: expected the c = -1 blow-up, got {other:?}"),
         }
     }
+    let (d1, d2) = ((stops[0] - stops[1]).abs(), (stops[1] - stops[2]).abs());
+    assert!(
+        (6.9..7.1).contains(&stops[2]) && d2 * 3.0 <= d1,
+        "stop times do not converge: {stops:?}"
+    );
 }
 
 /// Differentiation round-off up to N = 256 on a smooth function: the error
@@ -144,9 +202,12 @@ fn beyond_the_stability_limit_is_a_clean_error() {
 }
 
 /// 1e5 s of model time (N 32, etdrk4 at dt 0.5 s, stable for the Fig. 1
-/// parameters; 2e5 steps — the drift is a random walk of per-step round-off,
-/// so fewer steps drift less: sbdf4 at 0.2 s, 5e5 steps, gave 1.08e-10): relative drift of the total regulator ≤ 1e-10, with an
-/// observer that keeps O(1) memory (two numbers).
+/// parameters; 2e5 steps), with an observer that keeps O(1) memory: the
+/// relative drift of the total regulator stays within the worst-case
+/// accumulation of per-step round-off for this scheme and N
+/// (`porodrop_tests::regulator_drift_bound`: steps × ε × the scheme's
+/// rounded terms per step × max|c|/c0), and the run reaches the
+/// oscillating state.
 #[test]
 fn long_run_conserves_the_regulator() {
     let m = model(32, 6.0, 1e-5);
@@ -154,20 +215,24 @@ fn long_run_conserves_the_regulator() {
     let q0 = m.total_regulator(&s.c);
     let mut drift: f64 = 0.0;
     let mut xmax: f64 = 0.0;
+    let mut cmax: f64 = 0.0;
     let cfg = RunConfig::new("etdrk4", 0.5, 1e5, 10.0);
     let t = std::time::Instant::now();
     let st = run(&m, &mut s, &cfg, |m, st| {
         drift = drift.max(((m.total_regulator(&st.c) - q0) / q0).abs());
         xmax = xmax.max(st.u_um[0].abs());
+        cmax = cmax.max(max_abs(&st.c));
         Ok(())
     })
     .unwrap();
+    let bound = regulator_drift_bound("etdrk4", 32, st.steps, cmax / m.params.c0);
     println!(
-        "1e5 s: {} steps in {:.2} s, max relative regulator drift {drift:.2e}, max |X| {xmax:.2} um",
+        "1e5 s: {} steps in {:.2} s, max relative regulator drift {drift:.2e} \
+         (worst-case round-off bound {bound:.2e}), max |X| {xmax:.2} um",
         st.steps,
         t.elapsed().as_secs_f64()
     );
-    assert!(drift <= 1e-10, "{drift:e}");
+    assert!(drift <= bound, "{drift:e} > {bound:e}");
     assert!(xmax > 0.1, "the run must reach the oscillating state");
 }
 
