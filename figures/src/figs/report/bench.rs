@@ -370,6 +370,16 @@ fn lyapunov_side_by_side(
         return;
     };
     let g = |k: &str| jtext(fig4.and_then(|s| s.get(k)));
+    // figures/src/bench.rs: the twins run 150 s (quick) or 300 s.
+    let quick = bench
+        .get("quick")
+        .and_then(|v| v.as_bool())
+        .unwrap_or(false);
+    let window = if quick {
+        "150 s (quick bench)"
+    } else {
+        "300 s"
+    };
     let _ = writeln!(
         out,
         "Two estimates of this exponent appear in the report, from two different \
@@ -379,17 +389,19 @@ fn lyapunov_side_by_side(
          | bench (`lyapunov_exponent_per_s`, this section) | {} | state at t = 1000 s \
          of an ark436l2sa prefix | N 48, ars443, dt 0.01 s | max \\|Δc\\| over the grid, \
          twins 1e-8 apart in c | two-point slope of ln max\\|Δc\\| from 20 s after the start \
-         to saturation (1e-2) or the end of the window |\n\
+         to saturation (1e-2) or the end of the {window} window |\n\
          | Fig. 4 (`lyapunov_per_s`, claim `fig4.chaos`) | {} | state at t = 2000 s of \
          the Fig. 4 run | the Fig. 4 scene (N 64, ars443, dt 0.05 s) | \\|ΔX(0,t)\\|, \
          twins 1e-8 apart in c, envelope over 100 s blocks | least squares of ln \
          envelope over {}–{} s (R² {}) |\n\n\
          Both are finite-time estimates: each averages the local stretching rate \
-         over a few Lyapunov times (about 300 s) of a different stretch of the \
+         over a few Lyapunov times (150–300 s) of a different stretch of the \
          attractor, in a different observable, and finite-time exponents of a \
-         chaotic attractor vary from stretch to stretch. Their ratio ({}) is the \
-         spread of such estimates here, not an error of either; the claim only \
-         needs the sign, and both are positive.\n",
+         chaotic attractor vary from stretch to stretch — the bench's own \
+         estimate already changes with the length of its window (150 s in the \
+         quick bench, 300 s in the full one, same start). The ratio of the two ({}) \
+         reflects that spread, not an error of either; the claim only needs the sign, \
+         and both are positive.\n",
         fmt_value(b),
         fmt_value(f),
         g("lyapunov_fit_from_s"),
