@@ -278,8 +278,16 @@ mod tests {
         let t = kphi.cos();
         if j == 0 || j == n {
             // T_k'(±1) = (±1)^{k+1} k², T_k''(±1) = (±1)^k k² (k² - 1) / 3.
-            let s = if j == n || k % 2 == 0 { 1.0 } else { -1.0 };
-            let s1 = if j == n || k % 2 == 1 { 1.0 } else { -1.0 };
+            let s = if j == n || k.is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
+            let s1 = if j == n || !k.is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
             return (t, s1 * kf * kf, s * kf * kf * (kf * kf - 1.0) / 3.0);
         }
         let (x, sin_phi) = (phi.cos(), phi.sin());

@@ -333,8 +333,8 @@ pub fn check_numbers(
             None => failures.push(format!("`{k}`: missing (expected {})", e.value)),
             Some(&v) => {
                 let d = (v - e.value).abs();
-                // `!(d <= tol)` so that a NaN fails.
-                if !(d <= e.tol) {
+                // A NaN deviation fails too.
+                if d.is_nan() || d > e.tol {
                     failures.push(format!(
                         "`{k}` = {v:.12e}, expected {:.12e} ± {:.3e} (off by {d:.3e}; tolerance: {})",
                         e.value, e.tol, e.basis
