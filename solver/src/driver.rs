@@ -15,29 +15,12 @@ use crate::scheme::adaptive::{AdaptiveRk, Tolerance};
 use crate::scheme::{imex_tableau, info, names, Stepper};
 use std::time::Instant;
 
-/// Default relative tolerance of adaptive schemes.
-pub const DEFAULT_RTOL: f64 = 1e-6;
-/// Default absolute tolerance of adaptive schemes (µm for `u`, `c` dimensionless).
-pub const DEFAULT_ATOL: f64 = 1e-8;
+pub use crate::scene::{DEFAULT_ATOL, DEFAULT_RTOL};
 
 /// What to run: the scheme, its step, the end time, the sampling and the
 /// tolerances. It is the scene's `[run]` table itself ([`RunSpec`]), so a
 /// scene's time stepping is handed to the driver as it stands.
 pub type RunConfig = RunSpec;
-
-impl RunSpec {
-    /// A configuration with the default tolerances.
-    pub fn new(scheme: &str, dt_s: f64, t_end_s: f64, sample_s: f64) -> Self {
-        RunSpec {
-            scheme: scheme.to_string(),
-            dt_s,
-            t_end_s,
-            sample_s,
-            rtol: DEFAULT_RTOL,
-            atol: DEFAULT_ATOL,
-        }
-    }
-}
 
 /// Work done by a run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -29,7 +29,9 @@ pub mod stability;
 /// Revision of the numerics: bump it whenever a change alters any computed
 /// number (scheme, model, grid, initial state, recording), so that cached
 /// runs (keyed on the scene, [`VERSION`] and this) are invalidated.
-pub const SOLVER_REVISION: u32 = 1;
+/// Revision 2: faer's `matmul` for the constant operators and faer's LU in
+/// the linearised schemes (same numbers up to round-off, not bit for bit).
+pub const SOLVER_REVISION: u32 = 2;
 
 /// The solver crate's version (`CARGO_PKG_VERSION`), part of every cache key.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -5,7 +5,13 @@
 //! determinism).
 
 use crate::error::{Error, Result};
-use faer::{Mat, Par};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
+use faer::linalg::lu::partial_pivoting::solve::{
+    solve_in_place as lu_solve_in_place, solve_in_place_scratch,
+};
+use faer::perm::PermRef;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
 use std::ops::{Index, IndexMut};
 
 /// Row-major dense matrix of `f64`.
@@ -116,24 +122,25 @@ impl Dense {
         y
     }
 
-    /// Matrix product `self · other`.
+    /// Matrix product `self · other` (faer's `matmul` on row-major views,
+    /// sequential).
     pub fn matmul(&self, other: &Dense) -> Dense {
-        assert_eq!(self.cols, other.rows);
+        assert_eq!(self.cols, other.rows, "matmul: inner dimensions differ");
         let mut out = Dense::zeros(self.rows, other.cols);
-        for i in 0..self.rows {
-            for k in 0..self.cols {
-                let a = self[(i, k)];
-                if a == 0.0 {
-                    continue;
-                }
-                let orow = other.row(k);
-                let dst = out.row_mut(i);
-                for (d, &b) in dst.iter_mut().zip(orow) {
-                    *d += a * b;
-                }
-            }
-        }
+        faer::linalg::matmul::matmul(
+            MatMut::from_row_major_slice_mut(&mut out.data, self.rows, other.cols),
+            Accum::Replace,
+            self.view(),
+            other.view(),
+            1.0,
+            Par::Seq,
+        );
         out
+    }
+
+    /// A faer view of the row-major entries (no copy).
+    pub fn view(&self) -> MatRef<'_, f64> {
+        MatRef::from_row_major_slice(&self.data, self.rows, self.cols)
     }
 
     /// Rank-one correction `A += 1 (t - q^T A) / (q^T 1)` so that the
@@ -238,23 +245,40 @@ impl Lu {
 
 /// LU with partial pivoting of `I + s A`, in place and allocation-free
 /// after [`LuInPlace::new`]: for the per-step matrices of the linearised
-/// schemes (`N <= 2 · 128`), refactored every step, where faer's
-/// allocating factorisation would put an allocation in the stepping loop.
-/// Row-major, the elimination's inner loops run along contiguous rows.
-#[derive(Debug, Clone)]
+/// schemes (`N <= 2 · 128`), refactored every step. faer's in-place
+/// factorisation (`lu::partial_pivoting::factor::lu_in_place`) and solve
+/// (`solve::solve_in_place`) on a column-major buffer, with their scratch
+/// preallocated as one `MemBuffer`, so the stepping loop allocates nothing.
 pub struct LuInPlace {
     n: usize,
-    a: Vec<f64>,
+    /// The factors `L \ U` (unit lower, upper) of `P (I + s A)`, column-major.
+    factors: Mat<f64>,
+    /// Row permutation `P` (forward) and its inverse.
     perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    /// Scratch of the factorisation and of a one-column solve.
+    scratch: MemBuffer,
+}
+
+impl std::fmt::Debug for LuInPlace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LuInPlace")
+            .field("n", &self.n)
+            .finish_non_exhaustive()
+    }
 }
 
 impl LuInPlace {
     /// Buffers for size `n`.
     pub fn new(n: usize) -> Self {
+        let req = lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default())
+            .or(solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq));
         LuInPlace {
             n,
-            a: vec![0.0; n * n],
+            factors: Mat::zeros(n, n),
             perm: (0..n).collect(),
+            perm_inv: (0..n).collect(),
+            scratch: MemBuffer::new(req),
         }
     }
 
@@ -262,46 +286,26 @@ impl LuInPlace {
     pub fn factor_shifted(&mut self, a: &Dense, s: f64) -> Result<()> {
         let n = self.n;
         assert_eq!((a.rows, a.cols), (n, n), "factor_shifted: wrong size");
-        for (d, v) in self.a.iter_mut().zip(&a.data) {
-            *d = s * v;
+        for j in 0..n {
+            for (i, d) in self.factors.col_as_slice_mut(j).iter_mut().enumerate() {
+                *d = s * a.data[i * n + j];
+            }
+            self.factors[(j, j)] += 1.0;
         }
-        for i in 0..n {
-            self.a[i * n + i] += 1.0;
-            self.perm[i] = i;
-        }
+        let _ = lu_in_place(
+            self.factors.as_mut(),
+            &mut self.perm,
+            &mut self.perm_inv,
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+            Default::default(),
+        );
         for k in 0..n {
-            let mut p = k;
-            let mut best = self.a[k * n + k].abs();
-            for i in k + 1..n {
-                let v = self.a[i * n + k].abs();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-            if !(best.is_finite() && best > 0.0) {
+            let p = self.factors[(k, k)];
+            if !(p.is_finite() && p != 0.0) {
                 return Err(Error::LinearAlgebra(format!(
-                    "pivot {k} of {n} is {best} (singular or not finite)"
+                    "pivot {k} of {n} is {p} (singular or not finite)"
                 )));
-            }
-            if p != k {
-                for j in 0..n {
-                    self.a.swap(k * n + j, p * n + j);
-                }
-                self.perm.swap(k, p);
-            }
-            let (top, rest) = self.a.split_at_mut((k + 1) * n);
-            let prow = &top[k * n..];
-            let piv = prow[k];
-            for i in 0..n - k - 1 {
-                let row = &mut rest[i * n..(i + 1) * n];
-                let l = row[k] / piv;
-                row[k] = l;
-                if l != 0.0 {
-                    for (x, &y) in row[k + 1..].iter_mut().zip(&prow[k + 1..]) {
-                        *x -= l * y;
-                    }
-                }
             }
         }
         Ok(())
@@ -309,53 +313,23 @@ impl LuInPlace {
 
     /// Solve in place, `b <- (I + s A)^{-1} b`, with the last factorisation.
     /// Fails on a non-finite result. Allocation-free.
-    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
+    pub fn solve_in_place(&mut self, b: &mut [f64]) -> Result<()> {
         let n = self.n;
         assert_eq!(b.len(), n);
-        // Forward substitution with the row permutation folded in: the
-        // factor's row k is the original row perm[k].
-        permute(b, &self.perm);
-        for i in 1..n {
-            let row = &self.a[i * n..i * n + i];
-            b[i] -= dot(row, &b[..i]);
-        }
-        for i in (0..n).rev() {
-            let row = &self.a[i * n..(i + 1) * n];
-            let s = dot(&row[i + 1..], &b[i + 1..]);
-            b[i] = (b[i] - s) / row[i];
-        }
+        let perm = PermRef::new_checked(&self.perm, &self.perm_inv, n);
+        let f = self.factors.as_ref();
+        lu_solve_in_place(
+            f,
+            f,
+            perm,
+            MatMut::from_column_major_slice_mut(b, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
         if b.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
             Err(Error::LinearAlgebra("singular system".into()))
-        }
-    }
-}
-
-/// `b <- P b` with `(P b)_k = b_{perm[k]}`, in place: each cycle of `perm`
-/// is rotated once, from its smallest index (no extra memory).
-fn permute(b: &mut [f64], perm: &[usize]) {
-    // Small n: an O(n^2) cycle-leader pass that needs no extra memory.
-    let n = b.len();
-    for start in 0..n {
-        // Process each cycle once, from its smallest index.
-        let mut k = perm[start];
-        while k > start {
-            k = perm[k];
-        }
-        if k < start {
-            continue;
-        }
-        let first = b[start];
-        let mut cur = start;
-        loop {
-            let next = perm[cur];
-            if next == start {
-                b[cur] = first;
-                break;
-            }
-            b[cur] = b[next];
-            cur = next;
         }
     }
 }
@@ -427,14 +401,6 @@ mod tests {
             z[(i, i)] = 1.0;
         }
         assert!(lu.factor_shifted(&z, -1.0).is_err());
-    }
-
-    #[test]
-    fn permutation_in_place() {
-        let perm = [2usize, 0, 3, 1, 4];
-        let mut b = [10.0, 11.0, 12.0, 13.0, 14.0];
-        permute(&mut b, &perm);
-        assert_eq!(b, [12.0, 10.0, 13.0, 11.0, 14.0]);
     }
 
     #[test]

@@ -43,6 +43,25 @@ pub struct RunSpec {
     pub atol: f64,
 }
 
+/// Default relative tolerance of adaptive schemes.
+pub const DEFAULT_RTOL: f64 = 1e-6;
+/// Default absolute tolerance of adaptive schemes (µm for `u`, `c` dimensionless).
+pub const DEFAULT_ATOL: f64 = 1e-8;
+
+impl RunSpec {
+    /// A configuration with the default tolerances.
+    pub fn new(scheme: &str, dt_s: f64, t_end_s: f64, sample_s: f64) -> Self {
+        RunSpec {
+            scheme: scheme.to_string(),
+            dt_s,
+            t_end_s,
+            sample_s,
+            rtol: DEFAULT_RTOL,
+            atol: DEFAULT_ATOL,
+        }
+    }
+}
+
 fn default_scheme() -> String {
     scheme::DEFAULT_SCHEME.to_string()
 }
@@ -55,8 +74,8 @@ impl Default for RunSpec {
             dt_s: 0.05,
             t_end_s: 1000.0,
             sample_s: 0.5,
-            rtol: crate::driver::DEFAULT_RTOL,
-            atol: crate::driver::DEFAULT_ATOL,
+            rtol: DEFAULT_RTOL,
+            atol: DEFAULT_ATOL,
         }
     }
 }

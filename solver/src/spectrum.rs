@@ -39,10 +39,12 @@
 //! The classes of the paper then follow as: `K = 0` non-moving,
 //! `1 <= K <= 4` regular, `K >= 5` irregular (see [`Motion`]).
 //!
-//! The DFT of arbitrary length `M` uses Bluestein's chirp-z algorithm on a
-//! radix-2 FFT (`O(M log M)`); a signal is at least [`MIN_SAMPLES`] long.
+//! The DFT of arbitrary length `M` is realfft's real-to-complex FFT
+//! (`O(M log M)` for every `M`); a signal is at least [`MIN_SAMPLES`] long.
 
 use crate::error::{Error, Result};
+use realfft::num_complex::Complex;
+use realfft::RealFftPlanner;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -146,125 +148,16 @@ impl Modes {
     }
 }
 
-// ---------------------------------------------------------------- FFT ----
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct C {
-    re: f64,
-    im: f64,
+/// `X_k = Σ_n x_n e^{-2πi kn/M}`, `k = 0 .. ⌊M/2⌋`, of a real signal of any
+/// length `M` (realfft's real-to-complex transform on rustfft, which picks
+/// mixed-radix, Rader or Bluestein by the factors of `M`; `O(M log M)`).
+fn dft_real(mut x: Vec<f64>) -> Result<Vec<Complex<f64>>> {
+    let r2c = RealFftPlanner::<f64>::new().plan_fft_forward(x.len());
+    let mut out = r2c.make_output_vec();
+    r2c.process(&mut x, &mut out)
+        .map_err(|e| Error::Invalid(format!("FFT of {} samples: {e}", x.len())))?;
+    Ok(out)
 }
-
-impl C {
-    fn mul(self, o: C) -> C {
-        C {
-            re: self.re * o.re - self.im * o.im,
-            im: self.re * o.im + self.im * o.re,
-        }
-    }
-    fn conj(self) -> C {
-        C {
-            re: self.re,
-            im: -self.im,
-        }
-    }
-    fn norm2(self) -> f64 {
-        self.re * self.re + self.im * self.im
-    }
-}
-
-/// In-place iterative radix-2 FFT, `X_k = Σ x_n e^{-2πi kn/n}`; `a.len()` a power of two.
-fn fft_pow2(a: &mut [C], inverse: bool) {
-    let n = a.len();
-    debug_assert!(n.is_power_of_two());
-    let mut j = 0usize;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            a.swap(i, j);
-        }
-    }
-    let sign = if inverse { 1.0 } else { -1.0 };
-    let mut len = 2;
-    while len <= n {
-        let ang = sign * 2.0 * PI / len as f64;
-        for start in (0..n).step_by(len) {
-            for k in 0..len / 2 {
-                // Twiddle from its angle directly (no recurrence drift).
-                let w = C {
-                    re: (ang * k as f64).cos(),
-                    im: (ang * k as f64).sin(),
-                };
-                let u = a[start + k];
-                let v = a[start + k + len / 2].mul(w);
-                a[start + k] = C {
-                    re: u.re + v.re,
-                    im: u.im + v.im,
-                };
-                a[start + k + len / 2] = C {
-                    re: u.re - v.re,
-                    im: u.im - v.im,
-                };
-            }
-        }
-        len <<= 1;
-    }
-}
-
-/// DFT of a real signal of any length by Bluestein's chirp-z transform.
-fn dft_real(x: &[f64]) -> Vec<C> {
-    let n = x.len();
-    if n.is_power_of_two() {
-        let mut a: Vec<C> = x.iter().map(|&re| C { re, im: 0.0 }).collect();
-        fft_pow2(&mut a, false);
-        return a;
-    }
-    // chirp w_k = exp(-iπ k²/n); k² mod 2n keeps the angle small and exact.
-    let chirp: Vec<C> = (0..n)
-        .map(|k| {
-            let k2 = ((k as u128 * k as u128) % (2 * n as u128)) as f64;
-            let ang = -PI * k2 / n as f64;
-            C {
-                re: ang.cos(),
-                im: ang.sin(),
-            }
-        })
-        .collect();
-    let m = (2 * n - 1).next_power_of_two();
-    let zero = C { re: 0.0, im: 0.0 };
-    let mut a = vec![zero; m];
-    for k in 0..n {
-        a[k] = chirp[k].mul(C { re: x[k], im: 0.0 });
-    }
-    let mut b = vec![zero; m];
-    b[0] = chirp[0].conj();
-    for k in 1..n {
-        b[k] = chirp[k].conj();
-        b[m - k] = chirp[k].conj();
-    }
-    fft_pow2(&mut a, false);
-    fft_pow2(&mut b, false);
-    for k in 0..m {
-        a[k] = a[k].mul(b[k]);
-    }
-    fft_pow2(&mut a, true);
-    let s = 1.0 / m as f64;
-    (0..n)
-        .map(|k| {
-            let v = C {
-                re: a[k].re * s,
-                im: a[k].im * s,
-            };
-            v.mul(chirp[k])
-        })
-        .collect()
-}
-
-// ----------------------------------------------------------- spectrum ----
 
 /// The one-sided power spectrum of `y` sampled every `sample_s` seconds,
 /// Hann-tapered after removing the Hann-weighted mean (module docs, 2–3).
@@ -291,14 +184,14 @@ pub fn power_spectrum(y: &[f64], sample_s: f64) -> Result<Spectrum> {
     let hsum: f64 = h.iter().sum();
     let mean = h.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() / hsum;
     let xw: Vec<f64> = h.iter().zip(y).map(|(a, b)| a * (b - mean)).collect();
-    let x = dft_real(&xw);
+    let x = dft_real(xw)?;
     let half = m / 2;
     let bin_hz = 1.0 / (m as f64 * sample_s);
     let power = (0..=half)
         .map(|k| {
             let ck = if k == 0 || 2 * k == m { 1.0 } else { 2.0 };
             let a = ck / hsum;
-            a * a * x[k].norm2()
+            a * a * x[k].norm_sqr()
         })
         .collect();
     Ok(Spectrum {
@@ -434,12 +327,19 @@ pub fn excited_modes_after(
 mod tests {
     use super::*;
 
+    /// The FFT against the DFT's definition, summed directly, at lengths
+    /// that are a power of two, prime, and composite. Bound: each of the
+    /// `M` terms carries a relative rounding error of a few ulp and the
+    /// inputs are `O(1)`, so the direct sum is good to `~M ε` and the FFT to
+    /// `~ε log M`; `1e-12 M` is far above both and far below any error that
+    /// would change a bin's power at the classifier's `1e-3` threshold.
     #[test]
-    fn bluestein_matches_direct_dft() {
-        for n in [16usize, 17, 30, 101] {
+    fn fft_matches_direct_dft() {
+        for n in [16usize, 17, 30, 101, 1024, 2000] {
             let x: Vec<f64> = (0..n).map(|i| ((i * i) as f64 * 0.37).sin()).collect();
-            let fast = dft_real(&x);
-            for k in 0..n {
+            let fast = dft_real(x.clone()).unwrap();
+            assert_eq!(fast.len(), n / 2 + 1);
+            for (k, xk) in fast.iter().enumerate() {
                 let (mut re, mut im) = (0.0, 0.0);
                 for (j, v) in x.iter().enumerate() {
                     let a = -2.0 * PI * (k * j % n) as f64 / n as f64;
@@ -447,8 +347,8 @@ mod tests {
                     im += v * a.sin();
                 }
                 let tol = 1e-12 * n as f64;
-                assert!((fast[k].re - re).abs() < tol, "n={n} k={k}");
-                assert!((fast[k].im - im).abs() < tol, "n={n} k={k}");
+                assert!((xk.re - re).abs() < tol, "n={n} k={k}");
+                assert!((xk.im - im).abs() < tol, "n={n} k={k}");
             }
         }
     }

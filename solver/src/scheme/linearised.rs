@@ -33,8 +33,8 @@
 //! ```
 //!
 //! `Q W_u`, `Q W_T`, `P W_u`, `P W_T` are built once; a step costs one
-//! `N × N × 2N` product and one LU (`[`crate::linalg::LuInPlace`]`,
-//! allocation-free). Rows 0 and `N-1` of `diag(c) P W` vanish (`w = 0` at
+//! `N × N × 2N` product and one LU ([`crate::linalg::LuInPlace`]: faer's
+//! in-place LU, allocation-free). Rows 0 and `N-1` of `diag(c) P W` vanish (`w = 0` at
 //! the ends), so `qᵀ ∂dc/∂· = qᵀ D L_N = 0`: the total regulator is still
 //! conserved to round-off.
 
@@ -57,29 +57,41 @@ pub enum Coupling {
 pub struct LinearisedImex {
     tableau: ImexTableau,
     coupling: Coupling,
+    /// The implicit diagonal `γ` of the tableau.
     gamma: f64,
-    n: usize,
+    /// Chebyshev nodes `N`.
+    nodes: usize,
     /// `[P W_u | P W_T]` (`N × 2N`).
     pw: Dense,
     /// `Q W_u`, `Q W_T` (`N × N`).
     qw_u: Dense,
     qw_t: Dense,
-    /// Scratch `diag(c) [P W_u | P W_T]` and `A diag(c) [..]` (`N × 2N`).
-    b: Dense,
-    m: Dense,
+    /// Scratch `diag(c) [P W_u | P W_T]` (`N × 2N`).
+    c_pw: Dense,
+    /// Scratch `A diag(c) [P W_u | P W_T]` (`N × 2N`).
+    a_c_pw: Dense,
     /// The implicit operator `J_n` (`2N × 2N`, or `N × N` for `Regulator`).
     jac: Dense,
     /// LU of `I - h γ J_n`.
     lu: LuInPlace,
-    tp: Vec<f64>,
-    w: Vec<f64>,
+    /// `T'(c)` at the step's start (kg µm⁻¹ s⁻², per node).
+    tension_slope: Vec<f64>,
+    /// Advection velocity `w` at the step's start (µm/s, per node).
+    w_um_s: Vec<f64>,
+    /// Active tension `T(c)` (scratch of the advection velocity).
     tension: Vec<f64>,
-    e: Vec<Vec<f64>>,
-    i: Vec<Vec<f64>>,
-    r: Vec<f64>,
-    z: Vec<f64>,
-    f: Vec<f64>,
-    y: Vec<f64>,
+    /// Explicit stage values `E_j = F(Y_j) - I(Y_j)` (`2N` each).
+    explicit: Vec<Vec<f64>>,
+    /// Implicit stage values `I(Y_j) = J_n (Y_j - y_n)` (`2N` each).
+    implicit: Vec<Vec<f64>>,
+    /// `R = h Σ_{j<i} (a^E_ij E_j + a^I_ij I_j)` of the current stage.
+    history: Vec<f64>,
+    /// Stage increment `Z_i = Y_i - y_n`.
+    increment: Vec<f64>,
+    /// `F` at the current stage.
+    rhs: Vec<f64>,
+    /// The current stage `Y_i = [u; c]`.
+    stage: Vec<f64>,
     ws: Workspace,
     scratch: Vec<f64>,
     rhs_evals: u64,
@@ -139,23 +151,23 @@ impl LinearisedImex {
             tableau,
             coupling,
             gamma,
-            n,
+            nodes: n,
             pw,
             qw_u,
             qw_t,
-            b: Dense::zeros(n, 2 * n),
-            m: Dense::zeros(n, 2 * n),
+            c_pw: Dense::zeros(n, 2 * n),
+            a_c_pw: Dense::zeros(n, 2 * n),
             jac: Dense::zeros(size, size),
             lu: LuInPlace::new(size),
-            tp: vec![0.0; n],
-            w: vec![0.0; n],
+            tension_slope: vec![0.0; n],
+            w_um_s: vec![0.0; n],
             tension: vec![0.0; n],
-            e: vec![z(); s],
-            i: vec![z(); s],
-            r: z(),
-            z: z(),
-            f: z(),
-            y: z(),
+            explicit: vec![z(); s],
+            implicit: vec![z(); s],
+            history: z(),
+            increment: z(),
+            rhs: z(),
+            stage: z(),
             ws: Workspace::new(n),
             scratch: vec![0.0; n],
             rhs_evals: 0,
@@ -181,17 +193,17 @@ impl LinearisedImex {
 
     /// Form `J` at `(u, c)` into `self.jac` (no allocation).
     pub fn assemble(&mut self, model: &Model, u: &[f64], c: &[f64]) -> Result<()> {
-        let n = self.n;
-        model.advection_velocity_into(u, c, &mut self.tension, &mut self.w)?;
+        let n = self.nodes;
+        model.advection_velocity_into(u, c, &mut self.tension, &mut self.w_um_s)?;
         let xi = model.params.xi();
-        for (t, &cj) in self.tp.iter_mut().zip(c) {
+        for (t, &cj) in self.tension_slope.iter_mut().zip(c) {
             *t = -xi / ((1.0 + cj) * (1.0 + cj));
         }
         let full = self.coupling == Coupling::Full;
         let lo = if full { 0 } else { n };
         // B = diag(c) [P W_u | P W_T] (only the columns needed).
         for i in 0..n {
-            let (src, dst) = (self.pw.row(i), self.b.row_mut(i));
+            let (src, dst) = (self.pw.row(i), self.c_pw.row_mut(i));
             for j in lo..2 * n {
                 dst[j] = c[i] * src[j];
             }
@@ -199,14 +211,14 @@ impl LinearisedImex {
         // M = A B.
         let a = model.advection_operator();
         for i in 0..n {
-            let dst = self.m.row_mut(i);
+            let dst = self.a_c_pw.row_mut(i);
             dst[lo..].iter_mut().for_each(|v| *v = 0.0);
             for k in 0..n {
                 let aik = a[(i, k)];
                 if aik == 0.0 {
                     continue;
                 }
-                let brow = &self.b.data[k * 2 * n + lo..(k + 1) * 2 * n];
+                let brow = &self.c_pw.data[k * 2 * n + lo..(k + 1) * 2 * n];
                 for (d, &bv) in dst[lo..].iter_mut().zip(brow) {
                     *d += aik * bv;
                 }
@@ -215,14 +227,15 @@ impl LinearisedImex {
         let dl = model.diffusion_operator();
         let off = if full { n } else { 0 };
         for i in 0..n {
-            let mrow = self.m.row(i);
+            let mrow = self.a_c_pw.row(i);
             let (arow, drow) = (a.row(i), dl.row(i));
             let jrow = self.jac.row_mut(off + i);
             if full {
                 jrow[..n].copy_from_slice(&mrow[..n]);
             }
             for j in 0..n {
-                jrow[off + j] = mrow[n + j] * self.tp[j] + arow[j] * self.w[j] + drow[j];
+                jrow[off + j] =
+                    mrow[n + j] * self.tension_slope[j] + arow[j] * self.w_um_s[j] + drow[j];
             }
         }
         if full {
@@ -231,7 +244,7 @@ impl LinearisedImex {
                 let jrow = self.jac.row_mut(i);
                 jrow[..n].copy_from_slice(qu);
                 for j in 0..n {
-                    jrow[n + j] = qt[j] * self.tp[j];
+                    jrow[n + j] = qt[j] * self.tension_slope[j];
                 }
             }
         }
@@ -239,11 +252,11 @@ impl LinearisedImex {
         Ok(())
     }
 
-    /// `F(y)` of the stage `y = [u; c]` into `self.f`.
+    /// `F(y)` of the stage `y = [u; c]` into `self.rhs`.
     fn eval(&mut self, model: &Model, t: f64) -> Result<()> {
-        let n = self.n;
-        let (yu, yc) = self.y.split_at(n);
-        let (fu, fc) = self.f.split_at_mut(n);
+        let n = self.nodes;
+        let (yu, yc) = self.stage.split_at(n);
+        let (fu, fc) = self.rhs.split_at_mut(n);
         model
             .explicit_rhs(yu, yc, fu, fc, &mut self.ws)
             .map_err(|e| with_time(e, t))?;
@@ -257,7 +270,7 @@ impl LinearisedImex {
 
     /// Advance `state` by one step `h` (s).
     pub fn step(&mut self, model: &Model, state: &mut State, h: f64) -> Result<()> {
-        let n = self.n;
+        let n = self.nodes;
         let s = self.tableau.stages;
         let t = state.t_s;
         self.assemble(model, &state.u_um, &state.c)
@@ -274,27 +287,27 @@ impl LinearisedImex {
         };
         for st in 0..s {
             // R = h Σ_{j<st} (aE E_j + aI I_j).
-            self.r.iter_mut().for_each(|v| *v = 0.0);
+            self.history.iter_mut().for_each(|v| *v = 0.0);
             for j in 0..st {
                 let (ae, ai) = (h * self.tableau.aej(st, j), h * self.tableau.aij(st, j));
                 for k in 0..2 * n {
-                    self.r[k] += ae * self.e[j][k] + ai * self.i[j][k];
+                    self.history[k] += ae * self.explicit[j][k] + ai * self.implicit[j][k];
                 }
             }
-            self.z.copy_from_slice(&self.r);
+            self.increment.copy_from_slice(&self.history);
             if st == 0 {
-                self.i[0].iter_mut().for_each(|v| *v = 0.0); // Z_0 = 0
+                self.implicit[0].iter_mut().for_each(|v| *v = 0.0); // Z_0 = 0
             } else {
                 self.lu
-                    .solve_in_place(&mut self.z[lo..])
+                    .solve_in_place(&mut self.increment[lo..])
                     .map_err(|e| with_blow_up(e, t))?;
                 for k in 0..2 * n {
-                    self.i[st][k] = (self.z[k] - self.r[k]) / hg;
+                    self.implicit[st][k] = (self.increment[k] - self.history[k]) / hg;
                 }
             }
             for k in 0..n {
-                self.y[k] = state.u_um[k] + self.z[k];
-                self.y[n + k] = state.c[k] + self.z[n + k];
+                self.stage[k] = state.u_um[k] + self.increment[k];
+                self.stage[n + k] = state.c[k] + self.increment[n + k];
             }
             if stiffly && st == s - 1 {
                 break;
@@ -302,18 +315,18 @@ impl LinearisedImex {
             let ts = t + self.tableau.c[st] * h;
             self.eval(model, ts)?;
             for k in 0..2 * n {
-                self.e[st][k] = self.f[k] - self.i[st][k];
+                self.explicit[st][k] = self.rhs[k] - self.implicit[st][k];
             }
         }
         if stiffly {
-            state.u_um.copy_from_slice(&self.y[..n]);
-            state.c.copy_from_slice(&self.y[n..]);
+            state.u_um.copy_from_slice(&self.stage[..n]);
+            state.c.copy_from_slice(&self.stage[n..]);
         } else {
             for j in 0..s {
                 let (be, bi) = (h * self.tableau.be[j], h * self.tableau.bi[j]);
                 for k in 0..n {
-                    state.u_um[k] += be * self.e[j][k] + bi * self.i[j][k];
-                    state.c[k] += be * self.e[j][n + k] + bi * self.i[j][n + k];
+                    state.u_um[k] += be * self.explicit[j][k] + bi * self.implicit[j][k];
+                    state.c[k] += be * self.explicit[j][n + k] + bi * self.implicit[j][n + k];
                 }
             }
         }
