@@ -1,7 +1,11 @@
-//! The `porodrop` command line: `simulate`, `stability`, `figure`, `figures`.
+//! The `porodrop` command line: `simulate`, `stability`, `figure`, `figures`,
+//! `bench`, `publish`.
 //!
-//! Bad input gives one line `porodrop: error: …` naming what is wrong and
-//! exit code 2; a run that blows up gives exit code 1 with the time and
+//! `simulate` and `stability` need no repository (scenes by path, defaults
+//! built in); the other commands find it from the current directory (the
+//! nearest `Cargo.toml` with `[workspace]` beside `figures/scenes/`) or from
+//! `--root DIR`. Bad input, a usage error of clap included, gives one line
+//! `porodrop: error: …` naming what is wrong and exit code 2; a run that blows up gives exit code 1 with the time and
 //! cause. Nothing is written unless the run succeeded, and files are written
 //! atomically.
 
@@ -42,24 +46,27 @@ enum Command {
         opts: TargetOpts,
     },
     /// Work-precision benchmark of every time scheme (writes
-    /// data/bench/work_precision.parquet, data/bench/summary.json and
-    /// paper/figures/work_precision.{png,svg}).
+    /// data/bench/{work_precision.parquet,summary.json} and
+    /// data/paper/figures/work_precision.{png,svg}; with --quick,
+    /// data/bench_quick/ and work_precision_quick.{png,svg}). It always runs
+    /// (it measures time) and runs sequentially.
     Bench {
         /// Reduced set for CI (< 60 s).
         #[arg(long)]
         quick: bool,
-        /// One directory for every output (default: data/bench and paper/figures).
+        /// One directory for every output (default: as above).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Accepted for uniformity with the figure targets; the bench always runs.
-        #[arg(long)]
-        force: bool,
-        /// Accepted for uniformity; the bench runs sequentially (it measures time).
-        #[arg(long)]
-        jobs: Option<u16>,
-        /// Accepted for uniformity; progress always goes to stderr.
-        #[arg(short, long)]
-        verbose: bool,
+        /// The repository (default: the nearest one at or above the current directory).
+        #[arg(long, value_name = "DIR")]
+        root: Option<PathBuf>,
+    },
+    /// Copy the generated figures (data/paper/figures/*.png) and render the
+    /// report into the committed paper/ (needs every figure and the full bench).
+    Publish {
+        /// The repository (default: the nearest one at or above the current directory).
+        #[arg(long, value_name = "DIR")]
+        root: Option<PathBuf>,
     },
 }
 
@@ -84,6 +91,9 @@ struct TargetOpts {
     /// fig3 only: merge the `N` shard files into the full result.
     #[arg(long, value_name = "N")]
     merge: Option<usize>,
+    /// The repository (default: the nearest one at or above the current directory).
+    #[arg(long, value_name = "DIR")]
+    root: Option<PathBuf>,
 }
 
 impl TargetOpts {
@@ -155,21 +165,50 @@ struct StabilityArgs {
     json: bool,
 }
 
+/// A clap usage error as one line: its first paragraph (the kind and the
+/// offending argument), without clap's `error:` prefix, tips and usage.
+fn usage_error_line(e: &clap::Error) -> String {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::MissingSubcommand | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        return "missing command (simulate, stability, figure, figures, bench, publish; see porodrop --help)".into();
+    }
+    let text = e.render().to_string();
+    let para: Vec<&str> = text
+        .lines()
+        .skip_while(|l| l.trim().is_empty())
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
+    let line = para.join(" ");
+    let line = line.strip_prefix("error: ").unwrap_or(&line).to_string();
+    if line.is_empty() {
+        format!("{:?}", e.kind())
+    } else {
+        line
+    }
+}
+
+/// Fix the repository root for a figure, bench or publish command.
+fn with_root(explicit: Option<&std::path::Path>) -> Result<(), FigError> {
+    crate::figs::common::set_root(crate::figs::common::locate_root(explicit)?);
+    Ok(())
+}
+
 /// Entry point of the `porodrop` binary.
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let kind = e.kind();
-            let _ = e.print();
-            return if matches!(
-                kind,
-                clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion
-            ) {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(2)
-            };
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("porodrop: error: {}", usage_error_line(&e));
+            return ExitCode::from(2);
         }
     };
     let result = match cli.command {
@@ -181,16 +220,32 @@ pub fn main() -> ExitCode {
                     "--shard / --merge apply to fig3 only, not `{id}`"
                 )))
             } else {
-                crate::figs::fig3::cli(&opts.ctx(), opts.shard.as_deref(), opts.merge).map(|o| {
-                    for p in &o.paths {
-                        println!("wrote {}", p.display());
-                    }
+                with_root(opts.root.as_deref()).and_then(|()| {
+                    crate::figs::fig3::cli(&opts.ctx(), opts.shard.as_deref(), opts.merge).map(
+                        |o| {
+                            for p in &o.paths {
+                                println!("wrote {}", p.display());
+                            }
+                        },
+                    )
                 })
             }
         }
-        Command::Figure { id, opts } => crate::targets::run_target(&id, &opts.ctx()),
-        Command::Figures { opts } => crate::targets::run_all(&opts.ctx()),
-        Command::Bench { quick, out, .. } => crate::bench::bench(quick, out),
+        Command::Figure { id, opts } => with_root(opts.root.as_deref())
+            .and_then(|()| crate::targets::run_target(&id, &opts.ctx())),
+        Command::Figures { opts } => {
+            with_root(opts.root.as_deref()).and_then(|()| crate::targets::run_all(&opts.ctx()))
+        }
+        Command::Bench { quick, out, root } => {
+            with_root(root.as_deref()).and_then(|()| crate::bench::bench(quick, out))
+        }
+        Command::Publish { root } => with_root(root.as_deref()).and_then(|()| {
+            crate::publish::publish().map(|paths| {
+                for p in paths {
+                    println!("wrote {}", p.display());
+                }
+            })
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,7 +5,9 @@
 
 pub mod bench;
 pub mod cli;
+pub mod error;
 pub mod figs;
 pub mod io;
 pub mod plot;
+pub mod publish;
 pub mod targets;

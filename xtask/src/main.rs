@@ -16,18 +16,25 @@ targets:
   figures                 all figures            (porodrop figures [flags])
   fig1 fig2 fig3 fig4 fig5 appendix_b
                           one figure             (porodrop figure <name> [flags])
-  bench                   benchmarks             (porodrop bench [flags])
+  bench                   benchmarks             (porodrop bench [--quick] [--out DIR])
   report                  the report             (porodrop figure report [flags])
+  publish                 copy data/paper/ (figures, report) into the committed paper/
+                                                 (porodrop publish; needs the full bench)
   check                   cargo fmt --check, clippy -D warnings, cargo test
   help                    this text
 
-flags (figure targets, bench, report):
+flags of the figure targets and report:
   --force                 recompute even if cached outputs are up to date
-  --quick                 reduced set (bench only)
   --jobs N, --jobs=N      worker threads across independent runs (default: all CPUs)
-  --out DIR, --out=DIR    output directory (bench only)
   -v, --verbose           more output
+flags of bench (it always runs, sequentially: it measures time):
+  --quick                 reduced set (writes data/bench_quick/, not data/bench/)
+  --out DIR, --out=DIR    one output directory
+any target but check and help:
   -- ARGS...              pass ARGS to porodrop verbatim
+
+Everything the targets write goes under the ignored data/ (figures and report
+in data/paper/); only `publish` writes the committed paper/.
 
 The single dev profile (opt-level 3) is used throughout; --release is never passed.";
 
@@ -61,19 +68,38 @@ fn parse(args: &[String]) -> Result<Task, String> {
         "figures" => vec!["figures".into()],
         "bench" => vec!["bench".into()],
         "report" => vec!["figure".into(), "report".into()],
+        "publish" => vec!["publish".into()],
         t if FIGURES.contains(&t) => vec!["figure".into(), t.into()],
         t => return Err(format!("unknown target `{t}`")),
     };
-    // porodrop's figure targets take --force, --jobs N and -v only;
-    // --quick and --out are bench flags.
+    // porodrop's figure targets take --force, --jobs N and -v only; bench
+    // takes --quick and --out only; publish takes none.
     let bench = target == "bench";
     let mut it = rest.iter();
     while let Some(flag) = it.next() {
         let f = flag.as_str();
-        let bench_only = f == "--quick" || f == "--out" || f.starts_with("--out=");
-        if bench_only && !bench {
+        if f == "--" {
+            base.extend(it.by_ref().cloned());
+            break;
+        }
+        let name = f.split('=').next().unwrap_or(f);
+        let bench_flag = matches!(name, "--quick" | "--out");
+        let target_flag = matches!(name, "--force" | "--jobs" | "-v" | "--verbose");
+        let allowed = if target == "publish" {
+            false
+        } else if bench {
+            bench_flag
+        } else {
+            target_flag
+        };
+        if !allowed && (bench_flag || target_flag) {
+            let takes = match target.as_str() {
+                "publish" => "publish takes no flags",
+                "bench" => "bench takes --quick, --out DIR",
+                _ => "figure targets take --force, --jobs N, -v",
+            };
             return Err(format!(
-                "flag `{f}` is not supported by target `{target}` (figure targets take --force, --jobs N, -v)"
+                "flag `{f}` is not supported by target `{target}` ({takes})"
             ));
         }
         match f {
@@ -84,9 +110,6 @@ fn parse(args: &[String]) -> Result<Task, String> {
                 };
                 base.push(f.into());
                 base.push(v.clone());
-            }
-            "--" => {
-                base.extend(it.by_ref().cloned());
             }
             _ if f.starts_with("--jobs=") || f.starts_with("--out=") => base.push(f.into()),
             _ => return Err(format!("unknown flag `{f}` for target `{target}`")),
@@ -173,6 +196,7 @@ mod tests {
         );
         assert_eq!(p(&["bench", "--", "--raw"]), Ok(v(&["bench", "--raw"])));
         assert_eq!(p(&["report"]), Ok(v(&["figure", "report"])));
+        assert_eq!(p(&["publish"]), Ok(v(&["publish"])));
         assert_eq!(p(&["check"]), Ok(Task::Check));
         assert_eq!(p(&["help"]), Ok(Task::Help));
     }
@@ -187,5 +211,9 @@ mod tests {
         assert!(p(&["fig2", "--quick"]).is_err());
         assert!(p(&["figures", "--out", "x"]).is_err());
         assert!(p(&["report", "--out=x"]).is_err());
+        assert!(p(&["bench", "--force"]).is_err());
+        assert!(p(&["bench", "--jobs", "2"]).is_err());
+        assert!(p(&["bench", "-v"]).is_err());
+        assert!(p(&["publish", "--force"]).is_err());
     }
 }

@@ -21,7 +21,8 @@
 //! the matching `porodrop.cache_key`; anything else is a miss and re-runs.
 //! Files are written atomically, `run.json` last.
 
-use super::common::{provenance, series_frame, snapshots_frame, FigError};
+use super::frames::{provenance, series_frame, snapshots_frame};
+use crate::error::FigError;
 use crate::io::parquet::meta_get;
 use crate::io::{read_parquet, write_atomic, write_parquet_atomic};
 use polars::prelude::*;
@@ -402,31 +403,15 @@ impl Cache {
         if jobs == 1 {
             return scenes.iter().map(|s| self.run_job(s, force)).collect();
         }
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let slots: Vec<std::sync::Mutex<Option<Result<Cached, FigError>>>> =
-            scenes.iter().map(|_| std::sync::Mutex::new(None)).collect();
-        std::thread::scope(|sc| {
-            for _ in 0..jobs {
-                sc.spawn(|| loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                    if i >= scenes.len() {
-                        break;
-                    }
-                    let r = self.run_job(&scenes[i], force);
-                    if let Ok(mut slot) = slots[i].lock() {
-                        *slot = Some(r);
-                    }
-                });
-            }
-        });
-        slots
-            .into_iter()
-            .map(|m| {
-                m.into_inner()
-                    .ok()
-                    .flatten()
-                    .unwrap_or_else(|| Err(FigError::Other("a worker thread failed".into())))
-            })
-            .collect()
+        use rayon::prelude::*;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs)
+            .build()
+            .map_err(|e| FigError::Other(format!("thread pool: {e}")))?;
+        // Every job runs; the results keep input order, so the error reported
+        // is the first in input order whatever the thread count.
+        let all: Vec<Result<Cached, FigError>> =
+            pool.install(|| scenes.par_iter().map(|s| self.run_job(s, force)).collect());
+        all.into_iter().collect()
     }
 }

@@ -30,6 +30,7 @@ use solver::record::Record;
 use solver::stability::{critical_pe, Symmetry};
 use solver::Scene;
 use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
 /// Figure id.
 pub const ID: &str = "fig1";
@@ -169,14 +170,49 @@ pub fn summary(f: &Fig1) -> BTreeMap<String, serde_json::Value> {
     m
 }
 
-/// Draw Fig. 1 from the record: position over time above the body-frame
-/// kymograph of `c`.
-pub fn plot(rec: &RunData, stem: &std::path::Path) -> Result<(), FigError> {
+/// Number of periods shown in each zoom of Fig. 1.
+pub const ZOOM_PERIODS: f64 = 4.0;
+
+/// The two zoom windows of Fig. 1 (s): [`ZOOM_PERIODS`] symmetric periods
+/// ending at half the transition time (inside the window the symmetric
+/// period is measured over), and as many antisymmetric periods ending at the
+/// end of the run (inside the saturated window).
+pub fn zoom_windows(numbers: &BTreeMap<String, f64>, t_end: f64) -> Option<[(f64, f64); 2]> {
+    let ts = *numbers.get("symmetric_period_s")?;
+    let tas = *numbers.get("antisymmetric_period_s")?;
+    let tr = *numbers.get("transition_time_s")?;
+    let sym_end = 0.5 * tr;
+    Some([
+        ((sym_end - ZOOM_PERIODS * ts).max(0.0), sym_end),
+        ((t_end - ZOOM_PERIODS * tas).max(0.0), t_end),
+    ])
+}
+
+/// The position over `[a, b]` as a zoom panel.
+fn zoom(t: &[f64], x: &[f64], (a, b): (f64, f64), title: &str) -> LinePanel {
+    let r = index_window(t, a, b);
+    LinePanel::new("time t (s)", "X(0, t) (µm)")
+        .title(format!("{title}, {a:.0}–{b:.0} s"))
+        .legend(crate::plot::Legend::None)
+        .with(Series::new("X(0, t)", t[r.clone()].to_vec(), x[r].to_vec()))
+}
+
+/// Draw Fig. 1 from the record: position over time, zooms of a few periods
+/// in the symmetric and in the saturated phase (windows from the key
+/// numbers, [`zoom_windows`]), and the body-frame kymograph of `c`.
+pub fn plot(
+    rec: &RunData,
+    numbers: &BTreeMap<String, f64>,
+    stem: &std::path::Path,
+) -> Result<(), FigError> {
     let t: Vec<f64> = rec.series.iter().map(|o| o.t_s).collect();
     let x: Vec<f64> = rec.series.iter().map(|o| o.position_um).collect();
+    let t_end = t.last().copied().unwrap_or(0.0);
+    let zooms = zoom_windows(numbers, t_end);
     let top = LinePanel::new("time t (s)", "position X(0, t) (µm)")
         .title("Droplet position (left boundary, lab frame)")
-        .with(Series::new("X(0, t)", t, x));
+        .legend(crate::plot::Legend::None)
+        .with(Series::new("X(0, t)", t.clone(), x.clone()));
     let ft: Vec<f64> = rec.fields.iter().map(|f| f.t_s).collect();
     let z: Vec<f64> = rec
         .fields
@@ -194,11 +230,21 @@ pub fn plot(rec: &RunData, stem: &std::path::Path) -> Result<(), FigError> {
     .title("Regulator c(x, t), body reference frame")
     .colormap(Colormap::Viridis);
     bottom.max_cells = Some((1000, rec.field_x_um.len()));
-    let fig = Figure::new()
+    let mut fig = Figure::new()
         .title("Fig. 1: Pe = 6, γ = 1e-5 kg/s")
-        .panel(top, 1.0)
-        .panel(bottom, 1.3);
-    save_png_svg(stem, DEFAULT_SIZE, &fig).map_err(|e| FigError::Plot(e.to_string()))?;
+        .panel(top, 1.0);
+    if let Some([sym, sat]) = zooms {
+        fig = fig.panel(
+            crate::plot::Panel::Row(vec![
+                zoom(&t, &x, sym, "Symmetric phase (no motion)"),
+                zoom(&t, &x, sat, "Saturated antisymmetric phase"),
+            ]),
+            1.0,
+        );
+    }
+    let fig = fig.panel(bottom, 1.3);
+    save_png_svg(stem, (DEFAULT_SIZE.0, DEFAULT_SIZE.1 * 4 / 3), &fig)
+        .map_err(|e| FigError::Plot(e.to_string()))?;
     Ok(())
 }
 
@@ -238,7 +284,7 @@ fn run_with(ctx: &Ctx) -> Result<((Fig1, Vec<std::path::PathBuf>), Vec<(String, 
         ID,
     )?;
     let stem = figure_dir().join(ID);
-    plot(&f.record, &stem)?;
+    plot(&f.record, &f.numbers, &stem)?;
     let sum = dir.join("summary.json");
     write_summary(&sum, &summary(&f))?;
     Ok((
@@ -254,4 +300,35 @@ fn run_with(ctx: &Ctx) -> Result<((Fig1, Vec<std::path::PathBuf>), Vec<(String, 
         ),
         runs,
     ))
+}
+
+/// The tail of a target that draws from Fig. 1's cached run: write
+/// `summary.json` (its key numbers, `scene`, and its time window under
+/// `window_key`) into `dir`, and report the data file, the PNG/SVG pair at
+/// `stem` and the summary as written.
+#[allow(clippy::too_many_arguments)]
+pub fn finish_from_run(
+    numbers: BTreeMap<String, f64>,
+    run: (String, bool),
+    dir: &Path,
+    data_file: PathBuf,
+    stem: &Path,
+    window_key: &str,
+    window_s: [f64; 2],
+) -> Result<Outcome, FigError> {
+    let sum = dir.join("summary.json");
+    let mut m = summary_of(&numbers);
+    m.insert("scene".into(), serde_json::json!(ID));
+    m.insert(window_key.into(), serde_json::json!(window_s));
+    write_summary(&sum, &m)?;
+    Ok(Outcome {
+        numbers,
+        runs: vec![run],
+        paths: vec![
+            data_file,
+            stem.with_extension("png"),
+            stem.with_extension("svg"),
+            sum,
+        ],
+    })
 }

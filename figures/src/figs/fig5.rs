@@ -198,7 +198,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     write_frame(&pq, &mut frame(&run.data, t_a)?, &scene, ID)?;
     let stem = figure_dir().join(ID);
     plot(&run.data, t_a, &stem)?;
-    finish_from_fig1_run(
+    fig1::finish_from_run(
         numbers,
         (run.key, run.hit),
         &dir,

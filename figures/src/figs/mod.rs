@@ -13,6 +13,8 @@ pub mod fig2;
 pub mod fig3;
 pub mod fig4;
 pub mod fig5;
+pub mod frames;
+pub mod paths;
 pub mod report;
 
 /// A figure target of the registry.

@@ -573,13 +573,22 @@ fn speedup_text(v: Option<&serde_json::Value>) -> String {
 /// "Speed against error" from `bench/summary.json`.
 fn bench_section(out: &mut String, root: &Path) {
     let _ = writeln!(out, "## Speed against error\n");
-    let Some(s) = read_summary(root, "bench/summary.json") else {
+    // The full bench if it has run, else the quick one (which `figures` runs).
+    let found = [false, true].into_iter().find_map(|quick| {
+        let dir = super::common::bench_name(quick);
+        read_summary(root, &format!("{dir}/summary.json")).map(|s| (s, quick))
+    });
+    let Some((s, from_quick)) = found else {
         let _ = writeln!(
             out,
             "(not run yet: `data/bench/summary.json` is missing; `porodrop bench` writes it)\n"
         );
         return;
     };
+    let (dir, plot) = (
+        super::common::bench_name(from_quick),
+        super::common::bench_plot_name(from_quick),
+    );
     let quick = s.get("quick").and_then(|v| v.as_bool()).unwrap_or(false);
     if quick {
         let _ = writeln!(
@@ -589,10 +598,10 @@ fn bench_section(out: &mut String, root: &Path) {
              below are indicative only; the full bench replaces them.\n"
         );
     }
-    let _ = writeln!(out, "![work_precision](figures/work_precision.png)\n");
+    let _ = writeln!(out, "![work_precision](figures/{plot}.png)\n");
     let _ = writeln!(
         out,
-        "Data: `data/bench/summary.json` and `data/bench/work_precision.parquet` \
+        "Data: `data/{dir}/summary.json` and `data/{dir}/work_precision.parquet` \
          (every setting on every window); bench wall time {} s. Error against \
          the reference = max(err_c, err_u_rel, err_pos_rel): the largest error in \
          c and the relative error in u at the window's end, and the largest \

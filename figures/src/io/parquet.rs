@@ -1,7 +1,10 @@
 //! Deterministic, atomic Parquet (and plain-bytes) output.
 //!
-//! Every file is first written to `<path>.<ext>.tmp` next to its target and then
-//! renamed over it, so an interrupted run never leaves a truncated file behind.
+//! Every file is first written to a uniquely named temporary file in its
+//! target's directory (`tempfile::NamedTempFile::new_in`, so two writers of
+//! one path never share a temporary) and then renamed over it (`persist`),
+//! so an interrupted run never leaves a truncated file behind and a reader
+//! sees either the old or the new file, never a mix.
 //! Parquet output is byte-deterministic: a single row group, serial column
 //! encoding, zstd at its default level (single-threaded, so deterministic), and
 //! no timestamps anywhere in the footer. (polars-io's `parquet` feature always
@@ -53,48 +56,39 @@ fn pq_err(path: &Path) -> impl FnOnce(PolarsError) -> IoError + '_ {
     }
 }
 
-/// Temporary sibling used by the atomic writers: `a/b.parquet` → `a/b.parquet.tmp`.
-pub fn tmp_path(path: &Path) -> PathBuf {
-    let mut name = path
-        .file_name()
-        .map(|n| n.to_os_string())
-        .unwrap_or_default();
-    name.push(".tmp");
-    path.with_file_name(name)
-}
-
-fn create_parent(path: &Path) -> Result<(), IoError> {
+/// The directory a file is written in (`.` for a bare file name).
+fn parent_dir(path: &Path) -> &Path {
     match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => fs::create_dir_all(dir).map_err(fs_err(dir)),
-        _ => Ok(()),
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
     }
 }
 
-/// Writes into the temporary sibling with `fill`, syncs, and renames it over `path`.
-/// On failure the temporary file is removed.
+/// Writes into a fresh temporary file beside `path` with `fill`, syncs, and
+/// renames it over `path`. On failure the temporary file is removed (by
+/// `NamedTempFile`'s drop).
 fn atomic_with<F>(path: &Path, fill: F) -> Result<(), IoError>
 where
-    F: FnOnce(&mut BufWriter<File>) -> Result<(), IoError>,
+    F: FnOnce(&mut BufWriter<&File>) -> Result<(), IoError>,
 {
-    create_parent(path)?;
-    let tmp = tmp_path(path);
-    let result = (|| {
-        let file = File::create(&tmp).map_err(fs_err(&tmp))?;
-        let mut w = BufWriter::new(file);
+    let dir = parent_dir(path);
+    fs::create_dir_all(dir).map_err(fs_err(dir))?;
+    let tmp = tempfile::Builder::new()
+        .prefix(".porodrop-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(fs_err(dir))?;
+    {
+        let mut w = BufWriter::new(tmp.as_file());
         fill(&mut w)?;
-        w.flush().map_err(fs_err(&tmp))?;
-        let file = w.into_inner().map_err(|e| IoError::Fs {
-            path: tmp.clone(),
-            source: e.into_error(),
-        })?;
-        file.sync_all().map_err(fs_err(&tmp))?;
-        drop(file);
-        fs::rename(&tmp, path).map_err(fs_err(path))
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+        w.flush().map_err(fs_err(tmp.path()))?;
     }
-    result
+    tmp.as_file().sync_all().map_err(fs_err(tmp.path()))?;
+    tmp.persist(path).map_err(|e| IoError::Fs {
+        path: path.to_path_buf(),
+        source: e.error,
+    })?;
+    Ok(())
 }
 
 /// Atomically writes `bytes` to `path` (JSON, TOML, text, …), creating parent dirs.
@@ -123,7 +117,7 @@ pub fn parquet_bytes(
 }
 
 /// Atomically writes `df` as Parquet to `path` with key/value `metadata`
-/// (via `path` + `.tmp` and a rename), creating parent directories.
+/// (via a unique temporary file and a rename), creating parent directories.
 pub fn write_parquet_atomic(
     path: &Path,
     df: &mut DataFrame,
@@ -190,7 +184,7 @@ mod tests {
         let mut df = sample();
         write_parquet_atomic(&path, &mut df, &meta()).unwrap();
         assert!(path.exists());
-        assert!(!tmp_path(&path).exists());
+        assert_eq!(entries(path.parent().unwrap()), ["run.parquet"]);
         let (back, kv) = read_parquet(&path).unwrap();
         assert!(back.equals(&df), "{back:?} vs {df:?}");
         assert_eq!(kv, meta());
@@ -218,6 +212,35 @@ mod tests {
         let path = dir.path().join("x/summary.json");
         write_atomic(&path, b"{\"a\":1}").unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"{\"a\":1}");
-        assert!(!tmp_path(&path).exists());
+        assert_eq!(entries(path.parent().unwrap()), ["summary.json"]);
+    }
+
+    /// The names in a directory, sorted.
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn concurrent_writers_of_one_path_do_not_collide() {
+        // Before, both writers used `<path>.tmp`: one could rename the other's
+        // half-written file. Now each has its own temporary; the result is
+        // one writer's complete bytes, and no temporary is left.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("same.json");
+        let (a, b) = (vec![b'a'; 1 << 20], vec![b'b'; 1 << 20]);
+        for _ in 0..8 {
+            std::thread::scope(|s| {
+                s.spawn(|| write_atomic(&path, &a).unwrap());
+                s.spawn(|| write_atomic(&path, &b).unwrap());
+            });
+            let got = fs::read(&path).unwrap();
+            assert!(got == a || got == b, "mixed or truncated file");
+            assert_eq!(entries(dir.path()), ["same.json"]);
+        }
     }
 }

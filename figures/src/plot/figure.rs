@@ -1,4 +1,5 @@
-//! Figures: panels stacked vertically with relative heights.
+//! Figures: panels stacked vertically with relative heights (a panel may be
+//! a row of line panels side by side).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -12,6 +13,8 @@ pub enum Panel {
     Line(LinePanel),
     /// Heatmap / kymograph with colour bar.
     Heatmap(HeatmapPanel),
+    /// Line panels side by side, equal widths (e.g. zooms of the panel above).
+    Row(Vec<LinePanel>),
 }
 
 impl Panel {
@@ -24,6 +27,20 @@ impl Panel {
         match self {
             Panel::Line(p) => p.draw_on(area, style),
             Panel::Heatmap(p) => p.draw_on(area, style),
+            Panel::Row(ps) => {
+                let n = ps.len().max(1);
+                let parts = area.split_evenly((1, n));
+                for (k, (p, a)) in ps.iter().zip(&parts).enumerate() {
+                    // Only the last keeps the strip reserved on the right
+                    // (so the row's right edge lines up with the panels above).
+                    let st = Style {
+                        reserve_right: if k + 1 == n { style.reserve_right } else { 0 },
+                        ..*style
+                    };
+                    p.draw_on(a, &st)?;
+                }
+                Ok(())
+            }
         }
     }
 }

@@ -341,7 +341,7 @@ impl LinePanel {
 }
 
 /// Row pitch, glyph width, glyph-text gap and padding of a legend (px).
-fn legend_metrics(st: &Style) -> (i32, i32, i32, i32) {
+pub(super) fn legend_metrics(st: &Style) -> (i32, i32, i32, i32) {
     (
         (st.legend() as f64 * 1.35).ceil() as i32,
         st.px(28.0) as i32,

@@ -4,6 +4,7 @@
 //! * [`HeatmapPanel`] — kymograph / space-time plot on a (t, x) grid with a
 //!   colour bar ([`Colormap::Viridis`] or [`Colormap::Diverging`]).
 //! * [`Figure`] — panels stacked vertically with relative heights.
+//! * [`GridFigure`] — panels in a grid with one shared legend below.
 //!
 //! Anything implementing [`Drawing`] (a [`Figure`], a single panel, or your own
 //! type drawing onto split `DrawingArea`s) renders with [`save_png`],
@@ -28,6 +29,7 @@
 mod colormap;
 mod figure;
 mod font;
+mod grid;
 mod heatmap;
 mod line;
 
@@ -40,6 +42,7 @@ use plotters::prelude::*;
 pub use colormap::{diverging, viridis, Colormap, NAN_COLOR};
 pub use figure::{split_weighted, Figure, Panel};
 pub use font::{ensure_fonts, FONT};
+pub use grid::{GridFigure, LegendEntry};
 pub use heatmap::{downsample_grid, HeatmapPanel, TimeAxis};
 pub use line::{Legend, LinePanel, LineStyle, Series, PALETTE};
 

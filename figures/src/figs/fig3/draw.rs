@@ -9,6 +9,7 @@
 use super::{CellResult, Class, PeCr};
 use crate::figs::common::FigError;
 use crate::plot::{save_png_svg, viridis, Drawing, PlotError, Style, FONT};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -132,14 +133,9 @@ impl Fig3<'_> {
             ))
         }))?;
         let labels: Vec<String> = self.gammas.iter().map(|(g, _)| gamma_label(*g)).collect();
-        let fx = |v: &f64| {
-            let i = v.round();
-            if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
-                labels[i as usize].clone()
-            } else {
-                String::new()
-            }
-        };
+        // γ tick labels are drawn below the axis by hand (plotters' rotated
+        // labels run up across the axis into the lowest row of cells).
+        let fx = |_: &f64| String::new();
         let fy = |v: &f64| crate::plot::fmt_tick(*v);
         chart
             .configure_mesh()
@@ -147,9 +143,6 @@ impl Fig3<'_> {
             .x_desc("substrate friction γ (kg/s)")
             .y_desc("Péclet number Pe")
             .axis_desc_style((FONT, st.label()))
-            .x_label_style(
-                TextStyle::from((FONT, st.tick()).into_font()).transform(FontTransform::Rotate90),
-            )
             .y_label_style((FONT, st.tick()))
             .x_label_formatter(&fx)
             .y_label_formatter(&fy)
@@ -157,6 +150,7 @@ impl Fig3<'_> {
             .y_labels(10)
             .axis_style(BLACK.stroke_width(st.px(1.5)))
             .draw()?;
+        draw_gamma_labels(&main, &chart, &labels, plo, st)?;
         // Beyond-paper separator and note.
         let nb = self.gammas.iter().filter(|(_, b)| *b).count();
         if nb > 0 && nb < ncol {
@@ -174,6 +168,52 @@ impl Fig3<'_> {
         right(&bar, margin + st.px(22.0), margin + xlab)?;
         Ok(())
     }
+}
+
+/// The γ labels centred under their columns, horizontal, below the axis; in
+/// two staggered rows when the widest label is wider than a column.
+fn draw_gamma_labels<DB: DrawingBackend>(
+    main: &DrawingArea<DB, Shift>,
+    chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    labels: &[String],
+    pe_low: f64,
+    st: &Style,
+) -> Result<(), PlotError> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let font = TextStyle::from((FONT, st.tick()).into_font());
+    let widest = labels
+        .iter()
+        .map(|l| {
+            main.estimate_text_size(l, &font)
+                .map_or(0, |(w, _)| w as i32)
+        })
+        .max()
+        .unwrap_or(0);
+    let x_of = |i: usize| chart.backend_coord(&(i as f64, pe_low));
+    let column = if labels.len() > 1 {
+        x_of(1).0 - x_of(0).0
+    } else {
+        i32::MAX
+    };
+    let stagger = widest as f64 > 0.92 * column as f64;
+    let (bx, by) = main.get_base_pixel();
+    let gap = st.px(12.0) as i32;
+    let line = (st.tick() as f64 * 1.25).ceil() as i32;
+    let style = font.pos(Pos::new(HPos::Center, VPos::Top));
+    for (i, label) in labels.iter().enumerate() {
+        let (px, py) = x_of(i);
+        let row = if stagger { (i % 2) as i32 } else { 0 };
+        let y = py - by + gap + row * line;
+        if row == 1 {
+            // A short leader from the axis to the lower label.
+            main.draw(&PathElement::new(
+                vec![(px - bx, py - by + gap / 2), (px - bx, y - 2)],
+                RGBColor(150, 150, 150).stroke_width(1),
+            ))?;
+        }
+        main.draw(&Text::new(label.clone(), (px - bx, y), style.clone()))?;
+    }
+    Ok(())
 }
 
 impl Drawing for Fig3<'_> {
