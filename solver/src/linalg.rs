@@ -249,6 +249,14 @@ impl Lu {
 /// factorisation (`lu::partial_pivoting::factor::lu_in_place`) and solve
 /// (`solve::solve_in_place`) on a column-major buffer, with their scratch
 /// preallocated as one `MemBuffer`, so the stepping loop allocates nothing.
+///
+/// Cost against the hand-written row-major LU it replaced (whole
+/// `porodrop simulate` runs, CPU time, median of paired runs): `ars443-lin`
+/// at N 48 (96 × 96) 1.24×, `ars443-linc` at N 48 (48 × 48) 1.32×,
+/// `ars443-lin` at N 120 (240 × 240) 0.85×. The linearised schemes run in the
+/// bench only, where (quick bench) they take about ten times the wall time
+/// of plain `ars443` at comparable error either way; no figure uses them, so
+/// the hand-written kernel is not kept for that margin.
 pub struct LuInPlace {
     n: usize,
     /// The factors `L \ U` (unit lower, upper) of `P (I + s A)`, column-major.

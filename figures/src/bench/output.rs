@@ -11,8 +11,8 @@ use std::path::Path;
 /// The windows in plot order (two by two).
 const WINDOWS: [&str; 4] = ["symmetric", "antisymmetric", "irregular", "paper_window"];
 
-/// Grey of the line-style entries of the legend.
-const GREY: plotters::style::RGBColor = plotters::style::RGBColor(90, 90, 90);
+/// Colour of the line-style entries of the legend (black: no scheme has it).
+const GREY: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
 
 /// Write `work_precision.parquet` into `data_dir` and the plot to `plot_stem`
 /// (`.png` and `.svg`).
@@ -129,11 +129,7 @@ fn plot(stem: &Path, rows: &[Row]) -> Result<(), FigError> {
         if hi > lo {
             fig = fig.entry(LegendEntry::new(format!("N {hi}"), GREY, LineStyle::Dashed));
         }
-        fig = fig.entry(LegendEntry::new(
-            "single setting (paper: N 120, dt 1e-3 s)",
-            GREY,
-            LineStyle::Markers,
-        ));
+        fig = fig.entry(LegendEntry::new("single setting", GREY, LineStyle::Markers));
     }
     save_png_svg(stem, (1800, 1500), &fig).map_err(|e| FigError::Plot(e.to_string()))?;
     Ok(())

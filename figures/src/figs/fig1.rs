@@ -194,6 +194,7 @@ fn zoom(t: &[f64], x: &[f64], (a, b): (f64, f64), title: &str) -> LinePanel {
     LinePanel::new("time t (s)", "X(0, t) (µm)")
         .title(format!("{title}, {a:.0}–{b:.0} s"))
         .legend(crate::plot::Legend::None)
+        .x_ticks(4)
         .with(Series::new("X(0, t)", t[r.clone()].to_vec(), x[r].to_vec()))
 }
 

@@ -115,6 +115,9 @@ pub struct LinePanel {
     pub legend: Legend,
     /// Horizontal reference lines (e.g. y = 0), drawn thin and grey.
     pub h_lines: Vec<f64>,
+    /// Most tick labels on the horizontal axis; `None` → 8 (fewer for a
+    /// narrow panel, so that labels do not run into each other).
+    pub x_ticks: Option<usize>,
 }
 
 impl LinePanel {
@@ -145,6 +148,11 @@ impl LinePanel {
     /// Sets the legend position.
     pub fn legend(mut self, l: Legend) -> Self {
         self.legend = l;
+        self
+    }
+    /// Sets the most tick labels of the horizontal axis.
+    pub fn x_ticks(mut self, n: usize) -> Self {
+        self.x_ticks = Some(n);
         self
     }
 
@@ -273,7 +281,7 @@ impl LinePanel {
             .label_style((FONT, st.tick()))
             .x_label_formatter(&xf)
             .y_label_formatter(&yf)
-            .x_labels(8)
+            .x_labels(self.x_ticks.unwrap_or(8))
             .y_labels(8)
             .x_max_light_lines(2)
             .y_max_light_lines(2)
