@@ -6,7 +6,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::line::{legend_metrics, LineStyle};
+use super::line::{draw_glyph, legend_metrics, LineStyle};
 use super::{split_title, Drawing, Panel, PlotError, Style, FONT};
 
 /// One entry of a shared legend: a label and how its series is drawn.
@@ -108,25 +108,12 @@ fn draw_shared_legend<DB: DrawingBackend>(
     let (pitch, glyph, gap, pad) = legend_metrics(st);
     let (aw, _) = area.dim_in_pixel();
     let x_start = ((aw as i32 - cols as i32 * cell) / 2).max(0);
-    let (lw, r) = (st.line_width(), st.px(4.0));
     for (k, e) in entries.iter().enumerate() {
         let (row, col) = ((k / cols) as i32, (k % cols) as i32);
         let yc = pad + pitch * row + pitch / 2;
         let xa = x_start + col * cell + pad;
         let xb = xa + glyph;
-        let stroke = e.color.stroke_width(lw);
-        match e.style {
-            LineStyle::Dashed => {
-                let seg = glyph / 3;
-                area.draw(&PathElement::new(vec![(xa, yc), (xa + seg, yc)], stroke))?;
-                area.draw(&PathElement::new(vec![(xb - seg, yc), (xb, yc)], stroke))?;
-            }
-            LineStyle::Markers => {}
-            _ => area.draw(&PathElement::new(vec![(xa, yc), (xb, yc)], stroke))?,
-        }
-        if matches!(e.style, LineStyle::Markers | LineStyle::LineMarkers) {
-            area.draw(&Circle::new(((xa + xb) / 2, yc), r, e.color.filled()))?;
-        }
+        draw_glyph(area, (xa, xb, yc), e.color, e.style, st)?;
         area.draw(&Text::new(e.label.clone(), (xb + gap, yc), style.clone()))?;
     }
     Ok(())

@@ -426,26 +426,41 @@ fn draw_legend<DB: DrawingBackend>(
         [(x0, y0), (x0 + w, y0 + h)],
         RGBColor(160, 160, 160).stroke_width(1),
     ))?;
-    let lw = st.line_width();
-    let r = st.px(4.0);
     let style = font.pos(Pos::new(HPos::Left, VPos::Center));
     for (k, (label, color, sty)) in entries.iter().enumerate() {
         let yc = y0 + pad + pitch * k as i32 + pitch / 2;
         let (xa, xb) = (x0 + pad, x0 + pad + glyph);
-        let stroke = color.stroke_width(lw);
-        match sty {
-            LineStyle::Dashed => {
-                let seg = glyph / 3;
-                area.draw(&PathElement::new(vec![(xa, yc), (xa + seg, yc)], stroke))?;
-                area.draw(&PathElement::new(vec![(xb - seg, yc), (xb, yc)], stroke))?;
-            }
-            LineStyle::Markers => {}
-            _ => area.draw(&PathElement::new(vec![(xa, yc), (xb, yc)], stroke))?,
-        }
-        if matches!(sty, LineStyle::Markers | LineStyle::LineMarkers) {
-            area.draw(&Circle::new(((xa + xb) / 2, yc), r, color.filled()))?;
-        }
+        draw_glyph(area, (xa, xb, yc), *color, *sty, st)?;
         area.draw(&Text::new(label.clone(), (xb + gap, yc), style.clone()))?;
+    }
+    Ok(())
+}
+
+/// A legend glyph from `xa` to `xb` at height `yc` (px): a line, a dashed
+/// line (two dashes), a marker, or a line with a marker.
+pub(super) fn draw_glyph<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (xa, xb, yc): (i32, i32, i32),
+    color: RGBColor,
+    sty: LineStyle,
+    st: &Style,
+) -> Result<(), PlotError> {
+    let stroke = color.stroke_width(st.line_width());
+    match sty {
+        LineStyle::Dashed => {
+            let seg = (xb - xa) / 3;
+            area.draw(&PathElement::new(vec![(xa, yc), (xa + seg, yc)], stroke))?;
+            area.draw(&PathElement::new(vec![(xb - seg, yc), (xb, yc)], stroke))?;
+        }
+        LineStyle::Markers => {}
+        _ => area.draw(&PathElement::new(vec![(xa, yc), (xb, yc)], stroke))?,
+    }
+    if matches!(sty, LineStyle::Markers | LineStyle::LineMarkers) {
+        area.draw(&Circle::new(
+            ((xa + xb) / 2, yc),
+            st.px(4.0),
+            color.filled(),
+        ))?;
     }
     Ok(())
 }
