@@ -59,13 +59,26 @@ fn speedup_text(v: Option<&serde_json::Value>) -> String {
 /// "Speed against error" from `bench/summary.json`.
 pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
     let _ = writeln!(out, "## Speed against error\n");
-    let Some(s) = read_summary(root, "bench/summary.json")? else {
+    // The full bench if it has run, else the quick one (which `figures` runs).
+    let mut found = None;
+    for quick in [false, true] {
+        let dir = crate::figs::common::bench_name(quick);
+        if let Some(s) = read_summary(root, &format!("{dir}/summary.json"))? {
+            found = Some((s, quick));
+            break;
+        }
+    }
+    let Some((s, from_quick)) = found else {
         let _ = writeln!(
             out,
             "(not run yet: `data/bench/summary.json` is missing; `porodrop bench` writes it)\n"
         );
         return Ok(());
     };
+    let (dir, plot) = (
+        crate::figs::common::bench_name(from_quick),
+        crate::figs::common::bench_plot_name(from_quick),
+    );
     let quick = s.get("quick").and_then(|v| v.as_bool()).unwrap_or(false);
     if quick {
         let _ = writeln!(
@@ -75,10 +88,10 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
              below are indicative only; the full bench replaces them.\n"
         );
     }
-    let _ = writeln!(out, "![work_precision](figures/work_precision.png)\n");
+    let _ = writeln!(out, "![work_precision](figures/{plot}.png)\n");
     let _ = writeln!(
         out,
-        "Data: `data/bench/summary.json` and `data/bench/work_precision.parquet` \
+        "Data: `data/{dir}/summary.json` and `data/{dir}/work_precision.parquet` \
          (every setting on every window); bench wall time {} s. Error against \
          the reference = max(err_c, err_u_rel, err_pos_rel): the largest error in \
          c and the relative error in u at the window's end, and the largest \
