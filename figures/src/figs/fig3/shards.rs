@@ -1,0 +1,85 @@
+//! Where a sweep reads and writes, and one share (`--shard I/N`) of it.
+
+#[allow(unused_imports)]
+use super::*;
+
+/// Where a sweep reads and writes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Paths {
+    /// `data/fig3/`.
+    pub data: PathBuf,
+    /// The cell cache, `<data root>/cache/fig3/`.
+    pub cache: PathBuf,
+    /// `paper/figures/` (gets `fig3.png`, `fig3.svg`).
+    pub figures: PathBuf,
+}
+
+impl Paths {
+    /// The default places (honouring `PORODROP_DATA_DIR`, `PORODROP_FIGURE_DIR`).
+    pub fn standard() -> Self {
+        Paths {
+            data: data_dir(ID),
+            cache: data_root().join("cache").join(ID),
+            figures: figure_dir(),
+        }
+    }
+
+    /// Everything under one folder (tests): `<root>/fig3`, `<root>/cache/fig3`, `<root>/figures`.
+    pub fn under(root: &Path) -> Self {
+        Paths {
+            data: root.join(ID),
+            cache: root.join("cache").join(ID),
+            figures: root.join("figures"),
+        }
+    }
+
+    /// Shard file `shards/shard_I_of_N.parquet`.
+    pub fn shard(&self, s: Shard) -> PathBuf {
+        self.data
+            .join("shards")
+            .join(format!("shard_{}_of_{}.parquet", s.index, s.count))
+    }
+}
+
+/// One share of the sweep: cells with index `≡ index (mod count)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// `0 <= index < count`.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parse `I/N`, or `N` alone with `I` from `SLURM_ARRAY_TASK_ID`.
+    pub fn parse(text: &str) -> Result<Shard, FigError> {
+        let err = |m: String| FigError::Other(format!("--shard {text}: {m}"));
+        let (i, n) = match text.split_once('/') {
+            Some((i, n)) => (
+                i.trim()
+                    .parse::<usize>()
+                    .map_err(|e| err(format!("index: {e}")))?,
+                n.trim()
+                    .parse::<usize>()
+                    .map_err(|e| err(format!("count: {e}")))?,
+            ),
+            None => {
+                let n = text
+                    .trim()
+                    .parse::<usize>()
+                    .map_err(|e| err(format!("count: {e}")))?;
+                let id = std::env::var("SLURM_ARRAY_TASK_ID")
+                    .map_err(|_| err("no index given and SLURM_ARRAY_TASK_ID is not set".into()))?;
+                let i = id
+                    .trim()
+                    .parse::<usize>()
+                    .map_err(|e| err(format!("SLURM_ARRAY_TASK_ID={id}: {e}")))?;
+                (i, n)
+            }
+        };
+        if n == 0 || i >= n {
+            return Err(err(format!("need 0 <= I < N, got I = {i}, N = {n}")));
+        }
+        Ok(Shard { index: i, count: n })
+    }
+}
