@@ -512,7 +512,14 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
     });
 
     write_outputs(&data_dir, &fig_dir, &rows, quick)?;
+    // The sweep section only in the full bench: the quick one runs inside `cargo xtask figures`.
+    let sweep = if quick {
+        serde_json::Value::Null
+    } else {
+        crate::sweep_bench::run(false, &data_dir, &fig_dir)?
+    };
     let summary = serde_json::json!({
+        "sweep": sweep,
         "quick": quick,
         "bench_wall_s": t_all.elapsed().as_secs_f64(),
         "reference": {"scheme": "ark436l2sa", "n": n_ref, "rtol": rtol_ref,

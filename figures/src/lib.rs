@@ -8,4 +8,5 @@ pub mod cli;
 pub mod figs;
 pub mod io;
 pub mod plot;
+pub mod sweep_bench;
 pub mod targets;

@@ -14,6 +14,7 @@
 
 pub mod diagnostics;
 pub mod driver;
+pub mod ensemble;
 pub mod error;
 pub mod grid;
 pub mod initial;
@@ -26,10 +27,13 @@ pub mod scheme;
 pub mod spectrum;
 pub mod stability;
 
-/// Revision of the numerics: bump it whenever a change alters any computed
-/// number (scheme, model, grid, initial state, recording), so that cached
-/// runs (keyed on the scene, [`VERSION`] and this) are invalidated.
-pub const SOLVER_REVISION: u32 = 1;
+/// Revision of the numerics: the SHA-256 (hex) of the solver's sources,
+/// taken at build time by `solver/build.rs` (every file under `src/`, the
+/// build script, `Cargo.toml` and the lock-file entries of faer and its
+/// kernels). Every run cache keys on it, so any change to the code that
+/// computes a number invalidates cached runs; an edit that changes no number
+/// (a comment) invalidates them too, which costs only a re-run.
+pub const SOLVER_REVISION: &str = include_str!(concat!(env!("OUT_DIR"), "/source_hash"));
 
 /// The solver crate's version (`CARGO_PKG_VERSION`), part of every cache key.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

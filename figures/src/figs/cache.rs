@@ -10,8 +10,9 @@
 //!
 //! (hex, 64 characters), so two targets whose scenes are equal share one run,
 //! a changed parameter, scheme, step, time span or recording re-runs only the
-//! scenes it touches, and a change of the numerics (bump
-//! `solver::SOLVER_REVISION`) invalidates everything. The folder holds
+//! scenes it touches, and a change of the numerics invalidates everything
+//! (`solver::SOLVER_REVISION` is the hash of the solver's sources, taken at
+//! build time). The folder holds
 //! `timeseries.parquet`, `fields.parquet` and `state.parquet` (the final
 //! state, a checkpoint to continue from; the schemas of
 //! `data/README.md`, with the provenance metadata plus `porodrop.cache_key`,

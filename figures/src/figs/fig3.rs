@@ -19,14 +19,24 @@
 //! peak-to-peak range of `X(0, t)`; `dominant_period_s` the period of the
 //! strongest spectral mode (null when not moving).
 //!
-//! **Running.** Cells run in parallel on a rayon pool of `jobs` threads
-//! (each run is sequential, so the thread count changes no number), with an
-//! indicatif progress bar on stderr. Each simulated cell is cached as
+//! **Running.** The unstable cells are simulated in ensemble batches
+//! (`solver::ensemble`): the cells of one `(γ, resolution band)` share
+//! every operator and differ only in Pe, so they are stepped together as the
+//! columns of `N × B` blocks (one matrix–matrix product per operator); a
+//! cell that blows up leaves its batch without touching the others. With
+//! `[early_exit]` in the config a cell whose return map certifies a periodic
+//! orbit stops there and its samples up to `t_end_s` are the periodic
+//! extension of that orbit (`solver::ensemble::cycle`). Batches run in
+//! parallel on a rayon pool of `jobs` threads (each batch sequential, its
+//! composition fixed by the scene: the thread count changes no number), with
+//! an indicatif progress bar on stderr. Each simulated cell is cached as
 //! `<data root>/cache/fig3/<key>.parquet` (`t_s`, `position_um`,
-//! `boundary_velocity_um_s`; status, error and wall time in the metadata),
-//! `key` = SHA-256 of `"porodrop fig3 cell v1"`, the solver version and
-//! revision, and the cell scene's canonical TOML. An interrupted sweep
-//! resumes; a second run is all hits.
+//! `boundary_velocity_um_s`; status, error, wall time, the time integrated
+//! to and the certified period in the metadata), `key` = SHA-256 of a tag
+//! naming the stepping path and the early-exit criteria, the solver version
+//! and source hash, and the cell scene's canonical TOML. An interrupted
+//! sweep resumes (a batch is re-run whole unless all its cells are cached);
+//! a second run is all hits.
 //!
 //! **Outputs.** `data/fig3/phase_diagram.parquet` (one row per cell, sorted
 //! by `(gamma_kg_s, pe)`, byte-identical at any thread count: no timings in
@@ -35,8 +45,9 @@
 //! (wall times: not deterministic), `paper/figures/fig3.{png,svg}`.
 //!
 //! **Sharding.** `--shard I/N` (`0 <= I < N`; `I` from `SLURM_ARRAY_TASK_ID`
-//! when the flag gives only `N`) runs the cells with index `≡ I (mod N)` in
-//! the sorted cell list and writes `data/fig3/shards/shard_I_of_N.parquet`;
+//! when the flag gives only `N`) runs the `(γ, band)` groups with index
+//! `≡ I (mod N)` in the sorted cell list (whole groups: the same batches as an
+//! unsharded run) and writes `data/fig3/shards/shard_I_of_N.parquet`;
 //! `--merge N` concatenates the `N` shards into `phase_diagram.parquet`
 //! (identical bytes to an unsharded run) and then does everything an
 //! unsharded run does after its sweep: it computes the stability line,
@@ -63,6 +74,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use polars::prelude::*;
 use rayon::prelude::*;
 use serde::Deserialize;
+use solver::ensemble::{batch_key, batchable, run_batch, CycleCriteria};
 use solver::record::simulate;
 use solver::spectrum::{excited_modes_after, Criteria, Motion};
 use solver::stability::{critical_pe, modes, Symmetry};

@@ -36,6 +36,22 @@ pub struct ImexRk {
 /// (see [`super::adaptive`]) so that a handful of entries is reused.
 const MAX_CACHED_INVERSES: usize = 24;
 
+/// The stage inverse `(I - h a D L_N)^{-1}` (`h` in s), with its weighted
+/// column sums `q^T M^{-1} = q^T` restored to round-off (they hold exactly
+/// for the exact inverse because `q^T D L_N = 0`), so that stage solves
+/// conserve the total regulator.
+pub(crate) fn stage_inverse(model: &Model, h: f64, a: f64) -> Result<Dense> {
+    let n = model.n();
+    let mut m = model.diffusion_operator().clone();
+    m.scale(-h * a);
+    for i in 0..n {
+        m[(i, i)] += 1.0;
+    }
+    let mut inv = m.inverse()?;
+    inv.correct_weighted_column_sums(&model.grid.q_um, &model.grid.q_um);
+    Ok(inv)
+}
+
 impl ImexRk {
     /// A stepper for `tableau` on `model`.
     pub fn new(model: &Model, tableau: ImexTableau) -> Self {
@@ -75,16 +91,7 @@ impl ImexRk {
         {
             return Ok(k);
         }
-        let n = model.n();
-        let mut m = model.diffusion_operator().clone();
-        m.scale(-h * a);
-        for i in 0..n {
-            m[(i, i)] += 1.0;
-        }
-        let mut inv = m.inverse()?;
-        // q^T M = q^T holds exactly for the exact inverse (q^T D L_N = 0);
-        // restore it to round-off after the inversion.
-        inv.correct_weighted_column_sums(&model.grid.q_um, &model.grid.q_um);
+        let inv = stage_inverse(model, h, a)?;
         if self.inverses.len() >= MAX_CACHED_INVERSES {
             self.inverses.remove(0);
         }

@@ -21,6 +21,10 @@ pub struct Config {
     pub stability: StabilitySpec,
     /// Resolution robustness.
     pub robustness: RobustnessSpec,
+    /// Stop a cell once its orbit is certified periodic (absent: every cell
+    /// runs to `t_end_s`).
+    #[serde(default)]
+    pub early_exit: Option<CycleCriteria>,
 }
 
 /// The `(γ, Pe)` grid.

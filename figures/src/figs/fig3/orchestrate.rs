@@ -48,12 +48,7 @@ pub fn run(
     let start = Instant::now();
     let all = cfg.cells();
     let cells: Vec<Cell> = match opts.shard {
-        Some(s) => all
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| i % s.count == s.index)
-            .map(|(_, c)| c)
-            .collect(),
+        Some(s) => s.select(all),
         None => all,
     };
     let sw = sweep(cfg, &cells, &paths.cache, opts)?;
@@ -107,14 +102,15 @@ pub fn merge_shards(
     let mut runs = BTreeMap::new();
     for (r, c) in rows.iter().zip(&expect) {
         if r.cache_key.is_some() {
-            let run = load_cell(&paths.cache, &c.scene).ok_or_else(|| {
-                FigError::Other(format!(
-                    "fig3 merge: cell (γ {}, Pe {}) is not in the cache {}",
-                    c.gamma_kg_s,
-                    c.pe,
-                    paths.cache.display()
-                ))
-            })?;
+            let run =
+                load_cell(&paths.cache, &c.scene, cfg.early_exit.as_ref()).ok_or_else(|| {
+                    FigError::Other(format!(
+                        "fig3 merge: cell (γ {}, Pe {}) is not in the cache {}",
+                        c.gamma_kg_s,
+                        c.pe,
+                        paths.cache.display()
+                    ))
+                })?;
             runs.insert(run.key.clone(), run);
         }
     }
@@ -138,6 +134,36 @@ pub fn merge_shards(
     Ok(report)
 }
 
+/// How many simulated cells stopped on a certified cycle, by class, and
+/// the model time integrated against running every cell to `t_end_s`.
+pub fn early_exit_stats(cfg: &Config, sw: &Sweep) -> serde_json::Value {
+    let t_end = cfg.base.run.t_end_s;
+    let mut by_class = BTreeMap::<&str, (usize, usize)>::new();
+    let (mut stopped, mut integrated) = (0usize, 0.0);
+    for r in &sw.rows {
+        let Some(run) = r.cache_key.as_ref().and_then(|k| sw.runs.get(k)) else {
+            continue;
+        };
+        let e = by_class.entry(r.class.label()).or_default();
+        e.1 += 1;
+        if run.cycle_period_s.is_some() {
+            e.0 += 1;
+            stopped += 1;
+        }
+        integrated += run.integrated_to_s.min(t_end);
+    }
+    let full = sw.runs.len() as f64 * t_end;
+    serde_json::json!({
+        "criteria": cfg.early_exit,
+        "cells_stopped_early": stopped,
+        "of_simulated": sw.runs.len(),
+        "stopped_of_class": by_class.iter().map(|(k, (a, b))| (k.to_string(), serde_json::json!({"stopped": a, "of": b}))).collect::<serde_json::Map<_, _>>(),
+        "model_time_integrated_s": integrated,
+        "model_time_without_early_exit_s": full,
+        "model_time_saved_fraction": if full > 0.0 { 1.0 - integrated / full } else { 0.0 },
+    })
+}
+
 pub(super) fn finish(
     cfg: &Config,
     meta: &[(String, String)],
@@ -157,7 +183,7 @@ pub(super) fn finish(
         }
     }
     gammas.sort_by(|a, b| a.total_cmp(b));
-    let line = pe_cr_line(cfg, &gammas, opts.jobs)?;
+    let (line, line_hit) = cached_pe_cr_line(cfg, &gammas, &paths.cache, opts)?;
     let line_s = t_line.elapsed().as_secs_f64();
     let lp = paths.data.join("pe_cr.parquet");
     write_parquet_atomic(&lp, &mut line_frame(&line)?, meta)?;
@@ -201,12 +227,16 @@ pub(super) fn finish(
         "sweep_wall_s": sw.wall_s,
         "sum_of_cell_wall_s_when_simulated": cell_wall,
         "pe_cr_line_wall_s": line_s,
+        "pe_cr_line_cache_hit": line_hit,
         "robustness_wall_s": rob_s,
         "total_wall_s": start.elapsed().as_secs_f64(),
         "jobs": opts.jobs,
         "simulated_now": sw.simulated,
         "cache_hits": sw.hits,
-        "cells": sw.runs.values().map(|r| serde_json::json!({"cache_key": r.key, "wall_s": r.wall_s})).collect::<Vec<_>>(),
+        "early_exit": early_exit_stats(cfg, &sw),
+        "cells": sw.runs.values().map(|r| serde_json::json!({
+            "cache_key": r.key, "wall_s": r.wall_s, "integrated_to_s": r.integrated_to_s,
+            "cycle_period_s": r.cycle_period_s})).collect::<Vec<_>>(),
     });
     let tp = paths.data.join("timings.json");
     write_json(&tp, &timings)?;

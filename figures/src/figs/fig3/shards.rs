@@ -41,7 +41,11 @@ impl Paths {
     }
 }
 
-/// One share of the sweep: cells with index `≡ index (mod count)`.
+/// One share of the sweep: the cells of the batch groups (cells whose scenes
+/// differ only in Pe: one `(γ, resolution band)` of the grid) with group
+/// index `≡ index (mod count)`, groups numbered in the sorted cell order.
+/// Whole groups, so that a shard simulates exactly the ensemble batches an
+/// unsharded run does and its numbers are the same bytes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
     /// `0 <= index < count`.
@@ -51,6 +55,22 @@ pub struct Shard {
 }
 
 impl Shard {
+    /// This share of `cells` (sorted by `(γ, Pe)`, as [`Config::cells`]).
+    pub fn select(&self, cells: Vec<Cell>) -> Vec<Cell> {
+        let mut keys: Vec<String> = Vec::new();
+        cells
+            .into_iter()
+            .filter(|c| {
+                let k = batch_key(&c.scene);
+                let g = keys.iter().position(|x| *x == k).unwrap_or_else(|| {
+                    keys.push(k);
+                    keys.len() - 1
+                });
+                g % self.count == self.index
+            })
+            .collect()
+    }
+
     /// Parse `I/N`, or `N` alone with `I` from `SLURM_ARRAY_TASK_ID`.
     pub fn parse(text: &str) -> Result<Shard, FigError> {
         let err = |m: String| FigError::Other(format!("--shard {text}: {m}"));

@@ -75,3 +75,70 @@ pub(super) fn line_frame(line: &[PeCr]) -> Result<DataFrame, FigError> {
         ),
     ])?)
 }
+
+/// Inverse of [`line_frame`].
+fn frame_line(df: &DataFrame) -> Result<Vec<PeCr>, FigError> {
+    let g = |n: &str| -> Result<Vec<Option<f64>>, FigError> {
+        let ca = df.column(n)?.f64()?;
+        Ok((0..ca.len()).map(|i| ca.get(i)).collect())
+    };
+    let (gam, sym, anti) = (
+        g("gamma_kg_s")?,
+        g("pe_cr_symmetric")?,
+        g("pe_cr_antisymmetric")?,
+    );
+    gam.iter()
+        .zip(sym.iter().zip(&anti))
+        .map(|(g, (s, a))| {
+            Ok(PeCr {
+                gamma_kg_s: g.ok_or_else(|| FigError::Other("pe_cr: null gamma".into()))?,
+                symmetric: *s,
+                antisymmetric: *a,
+            })
+        })
+        .collect()
+}
+
+/// The cache key of the line: SHA-256 of a tag, the solver version and
+/// source hash, the `[stability]` settings, the base parameters and the γ
+/// values (`{:?}` of an `f64` round-trips exactly).
+pub fn line_key(cfg: &Config, gammas: &[f64]) -> String {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    h.update(b"porodrop fig3 pe_cr line v1\n");
+    h.update(
+        format!(
+            "solver {} revision {}\n",
+            solver::VERSION,
+            solver::SOLVER_REVISION
+        )
+        .as_bytes(),
+    );
+    h.update(format!("{:?}\n{:?}\n", cfg.stability, gammas).as_bytes());
+    h.update(cfg.base.params.to_toml().as_bytes());
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// [`pe_cr_line`], read from `<cache>/pe_cr_<key>.parquet` when present
+/// (unless `force`) and stored there otherwise. Returns the line and
+/// whether it was a cache hit.
+pub fn cached_pe_cr_line(
+    cfg: &Config,
+    gammas: &[f64],
+    cache: &Path,
+    opts: &Options,
+) -> Result<(Vec<PeCr>, bool), FigError> {
+    let key = line_key(cfg, gammas);
+    let file = cache.join(format!("pe_cr_{key}.parquet"));
+    if !opts.force {
+        if let Ok((df, meta)) = read_parquet(&file) {
+            if meta_get(&meta, "porodrop.cache_key") == Some(key.as_str()) {
+                return Ok((frame_line(&df)?, true));
+            }
+        }
+    }
+    let line = pe_cr_line(cfg, gammas, opts.jobs)?;
+    let meta = vec![("porodrop.cache_key".to_string(), key)];
+    write_parquet_atomic(&file, &mut line_frame(&line)?, &meta)?;
+    Ok((line, false))
+}
