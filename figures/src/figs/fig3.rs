@@ -60,7 +60,8 @@
 //! `cell_cache` (one Parquet per simulated cell), `classify` (classes and
 //! the per-cell analysis), `sweep` (running the cells), `schema` (the
 //! Parquet schema), `stability_line` (`Pe_cr(γ)`), `robustness`,
-//! `summary` (key numbers), `orchestrate` (run, shard, merge, entry points),
+//! `summary` (key numbers), `derived` (the warm-run cache of rows and
+//! robustness), `orchestrate` (run, shard, merge, entry points),
 //! `draw` (the figure).
 
 mod draw;
@@ -87,6 +88,7 @@ use std::time::Instant;
 mod cell_cache;
 mod classify;
 mod config;
+mod derived;
 mod orchestrate;
 mod robustness;
 mod schema;
@@ -98,6 +100,7 @@ mod sweep;
 pub use cell_cache::*;
 pub use classify::*;
 pub use config::*;
+pub use derived::*;
 pub use orchestrate::*;
 pub use robustness::*;
 pub use schema::*;

@@ -46,6 +46,39 @@ pub fn run(
     opts: &Options,
 ) -> Result<Report, FigError> {
     let start = Instant::now();
+    let dkey = derived_key(cfg_text, opts.refined);
+    if let (None, false) = (opts.shard, opts.force) {
+        if let Some(d) = load_derived(&paths.cache, &dkey) {
+            let runs = d
+                .rows
+                .iter()
+                .filter_map(|r| r.cache_key.clone())
+                .map(|k| (k, true));
+            let mut report = Report {
+                hits: d.rows.iter().filter(|r| r.cache_key.is_some()).count(),
+                runs: runs.collect(),
+                ..Default::default()
+            };
+            let sw = Sweep {
+                rows: d.rows.clone(),
+                runs: BTreeMap::new(),
+                simulated: 0,
+                hits: report.hits,
+                wall_s: start.elapsed().as_secs_f64(),
+            };
+            finish(
+                cfg,
+                &metadata(cfg_text),
+                paths,
+                opts,
+                sw,
+                Some(d),
+                start,
+                &mut report,
+            )?;
+            return Ok(report);
+        }
+    }
     let all = cfg.cells();
     let cells: Vec<Cell> = match opts.shard {
         Some(s) => s.select(all),
@@ -66,7 +99,7 @@ pub fn run(
         report.wall_s = start.elapsed().as_secs_f64();
         return Ok(report);
     }
-    finish(cfg, &meta, paths, opts, sw, start, &mut report)?;
+    finish(cfg, &meta, paths, opts, sw, None, start, &mut report)?;
     Ok(report)
 }
 
@@ -128,6 +161,7 @@ pub fn merge_shards(
         paths,
         opts,
         sw,
+        None,
         start,
         &mut report,
     )?;
@@ -164,12 +198,22 @@ pub fn early_exit_stats(cfg: &Config, sw: &Sweep) -> serde_json::Value {
     })
 }
 
+/// The config text recorded in the provenance metadata.
+fn meta_text(meta: &[(String, String)]) -> String {
+    meta.iter()
+        .find(|(k, _)| k == "porodrop.fig3_config")
+        .map(|(_, v)| v.clone())
+        .unwrap_or_default()
+}
+
+#[allow(clippy::too_many_arguments)]
 pub(super) fn finish(
     cfg: &Config,
     meta: &[(String, String)],
     paths: &Paths,
     opts: &Options,
     sw: Sweep,
+    derived: Option<Derived>,
     start: Instant,
     report: &mut Report,
 ) -> Result<(), FigError> {
@@ -194,7 +238,26 @@ pub(super) fn finish(
         }
     }
     let t_rob = Instant::now();
-    let rob = robustness(cfg, &sw, &paths.cache, opts)?;
+    let derived_hit = derived.is_some();
+    let d = match derived {
+        Some(d) => d,
+        None => {
+            let d = Derived {
+                rows: sw.rows.clone(),
+                robustness: robustness(cfg, &sw, &paths.cache, opts)?,
+                early_exit: early_exit_stats(cfg, &sw),
+            };
+            if opts.shard.is_none() {
+                store_derived(
+                    &paths.cache,
+                    &derived_key(&meta_text(meta), opts.refined),
+                    &d,
+                )?;
+            }
+            d
+        }
+    };
+    let (rob, early_exit) = (d.robustness, d.early_exit);
     let rob_s = t_rob.elapsed().as_secs_f64();
     let mut sum = summary(&sw.rows, &line, &named);
     sum.insert("robustness".into(), rob);
@@ -233,7 +296,8 @@ pub(super) fn finish(
         "jobs": opts.jobs,
         "simulated_now": sw.simulated,
         "cache_hits": sw.hits,
-        "early_exit": early_exit_stats(cfg, &sw),
+        "early_exit": early_exit,
+        "derived_cache_hit": derived_hit,
         "cells": sw.runs.values().map(|r| serde_json::json!({
             "cache_key": r.key, "wall_s": r.wall_s, "integrated_to_s": r.integrated_to_s,
             "cycle_period_s": r.cycle_period_s})).collect::<Vec<_>>(),

@@ -1,0 +1,68 @@
+//! Cache of what a whole sweep derives from its cells: the rows of the phase
+//! diagram, the robustness study and the early-exit statistics, so that a
+//! warm run (nothing changed) neither re-reads nor re-analyses the cells.
+//!
+//! The key is SHA-256 of a tag, the solver version and source hash, whether
+//! the refined rows run, and the config's TOML text: the cells, their scenes
+//! and hence their cached series are functions of exactly these, so the
+//! derived numbers are too. `--force` ignores it.
+
+#[allow(unused_imports)]
+use super::*;
+
+/// What a warm run reuses.
+#[derive(Debug, Clone)]
+pub struct Derived {
+    /// Rows of `phase_diagram.parquet`.
+    pub rows: Vec<CellResult>,
+    /// The `robustness` block of the summary.
+    pub robustness: serde_json::Value,
+    /// The `early_exit` block of `timings.json`.
+    pub early_exit: serde_json::Value,
+}
+
+/// The cache key (module docs).
+pub fn derived_key(cfg_text: &str, refined: bool) -> String {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    h.update(b"porodrop fig3 derived v1\n");
+    h.update(
+        format!(
+            "solver {} revision {}\n",
+            solver::VERSION,
+            solver::SOLVER_REVISION
+        )
+        .as_bytes(),
+    );
+    h.update(format!("refined {refined}\n").as_bytes());
+    h.update(cfg_text.as_bytes());
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn file(cache: &Path, key: &str) -> PathBuf {
+    cache.join(format!("derived_{key}.parquet"))
+}
+
+/// The derived results under `key`, if cached.
+pub fn load_derived(cache: &Path, key: &str) -> Option<Derived> {
+    let (df, meta) = read_parquet(&file(cache, key)).ok()?;
+    if meta_get(&meta, "porodrop.cache_key") != Some(key) {
+        return None;
+    }
+    Some(Derived {
+        rows: frame_rows(&df).ok()?,
+        robustness: serde_json::from_str(meta_get(&meta, "porodrop.robustness")?).ok()?,
+        early_exit: serde_json::from_str(meta_get(&meta, "porodrop.early_exit")?).ok()?,
+    })
+}
+
+/// Store the derived results under `key`.
+pub fn store_derived(cache: &Path, key: &str, d: &Derived) -> Result<(), FigError> {
+    let meta = vec![
+        ("porodrop.cache_key".to_string(), key.to_string()),
+        ("porodrop.robustness".to_string(), d.robustness.to_string()),
+        ("porodrop.early_exit".to_string(), d.early_exit.to_string()),
+    ];
+    write_parquet_atomic(&file(cache, key), &mut rows_frame(&d.rows)?, &meta)?;
+    Ok(())
+}
