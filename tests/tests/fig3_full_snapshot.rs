@@ -7,6 +7,14 @@
 //! `cargo test -p porodrop-tests --test fig3_full_snapshot -- --ignored`,
 //! where it fails if the summary is missing or a number drifted.
 //! Speeds are rounded to 0.1 µm/s, periods to 0.5 s, Pe_cr to 0.01.
+//!
+//! The class counts changed by one cell with ensemble stepping (regular 120
+//! -> 119, irregular 35 -> 36 in the paper's range): γ 3.16e-6, Pe 9.5,
+//! `K` 4 -> 5 from the summation order alone (the same with and without
+//! early exit). It is borderline: in the previous sweep four of the eight
+//! analysis variants of the robustness study already classed it irregular,
+//! in this one three class it regular (`figures/scenes/fig3_sweep_speed.md`).
+//! The sweep takes minutes even batched, so this test stays `#[ignore]`d.
 
 use figures::figs::common::data_dir;
 
