@@ -1,6 +1,5 @@
 //! The per-cell run cache: one Parquet file per simulated cell scene.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// The cache key of a cell scene computed with early-exit criteria `early`
@@ -23,6 +22,26 @@ pub fn cell_key(scene: &Scene, early: Option<&CycleCriteria>) -> String {
     };
     let tag = format!("porodrop fig3 cell v2 {path}; {exit}\n");
     crate::figs::cache::scene_hash(tag.as_bytes(), scene)
+}
+
+/// SHA-256 (hex) of `tag`, the solver version and source hash, and `parts`:
+/// the key of every derived cache of the sweep.
+pub fn solver_keyed_hash(tag: &str, parts: &[&[u8]]) -> String {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    h.update(tag.as_bytes());
+    h.update(
+        format!(
+            "\nsolver {} revision {}\n",
+            solver::VERSION,
+            solver::SOLVER_REVISION
+        )
+        .as_bytes(),
+    );
+    for p in parts {
+        h.update(p);
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// A simulated cell's series (or its failure).

@@ -1,6 +1,5 @@
 //! Classes of motion and the per-cell analysis of a simulated series.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// Class of a cell.

@@ -2,7 +2,6 @@
 //! resolution bands, analysis thresholds, the stability line and the
 //! robustness settings; the cells it implies.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// The sweep description `figures/scenes/fig3.toml`.

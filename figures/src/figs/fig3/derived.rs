@@ -7,7 +7,6 @@
 //! and hence their cached series are functions of exactly these, so the
 //! derived numbers are too. `--force` ignores it.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// What a warm run reuses.
@@ -19,24 +18,17 @@ pub struct Derived {
     pub robustness: serde_json::Value,
     /// The `early_exit` block of `timings.json`.
     pub early_exit: serde_json::Value,
+    /// Sum of the cells' wall times when they were simulated (s).
+    pub cell_wall_s: f64,
 }
 
 /// The cache key (module docs).
 pub fn derived_key(cfg_text: &str, refined: bool) -> String {
-    use sha2::{Digest, Sha256};
-    let mut h = Sha256::new();
-    h.update(b"porodrop fig3 derived v1\n");
-    h.update(
-        format!(
-            "solver {} revision {}\n",
-            solver::VERSION,
-            solver::SOLVER_REVISION
-        )
-        .as_bytes(),
-    );
-    h.update(format!("refined {refined}\n").as_bytes());
-    h.update(cfg_text.as_bytes());
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    let refined = format!("refined {refined}\n");
+    solver_keyed_hash(
+        "porodrop fig3 derived v1",
+        &[refined.as_bytes(), cfg_text.as_bytes()],
+    )
 }
 
 fn file(cache: &Path, key: &str) -> PathBuf {
@@ -53,6 +45,7 @@ pub fn load_derived(cache: &Path, key: &str) -> Option<Derived> {
         rows: frame_rows(&df).ok()?,
         robustness: serde_json::from_str(meta_get(&meta, "porodrop.robustness")?).ok()?,
         early_exit: serde_json::from_str(meta_get(&meta, "porodrop.early_exit")?).ok()?,
+        cell_wall_s: meta_get(&meta, "porodrop.cell_wall_s")?.parse().ok()?,
     })
 }
 
@@ -62,6 +55,10 @@ pub fn store_derived(cache: &Path, key: &str, d: &Derived) -> Result<(), FigErro
         ("porodrop.cache_key".to_string(), key.to_string()),
         ("porodrop.robustness".to_string(), d.robustness.to_string()),
         ("porodrop.early_exit".to_string(), d.early_exit.to_string()),
+        (
+            "porodrop.cell_wall_s".to_string(),
+            d.cell_wall_s.to_string(),
+        ),
     ];
     write_parquet_atomic(&file(cache, key), &mut rows_frame(&d.rows)?, &meta)?;
     Ok(())

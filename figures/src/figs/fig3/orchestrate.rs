@@ -1,6 +1,5 @@
 //! The target: a full run, one shard, or a merge, and the outputs they write.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// What [`run`] wrote and measured.
@@ -246,6 +245,7 @@ pub(super) fn finish(
                 rows: sw.rows.clone(),
                 robustness: robustness(cfg, &sw, &paths.cache, opts)?,
                 early_exit: early_exit_stats(cfg, &sw),
+                cell_wall_s: sw.runs.values().map(|r| r.wall_s).sum(),
             };
             if opts.shard.is_none() {
                 store_derived(
@@ -257,7 +257,7 @@ pub(super) fn finish(
             d
         }
     };
-    let (rob, early_exit) = (d.robustness, d.early_exit);
+    let (rob, early_exit, cell_wall) = (d.robustness, d.early_exit, d.cell_wall_s);
     let rob_s = t_rob.elapsed().as_secs_f64();
     let mut sum = summary(&sw.rows, &line, &named);
     sum.insert("robustness".into(), rob);
@@ -285,7 +285,6 @@ pub(super) fn finish(
     write_json(&sp, &sum)?;
     let stem = paths.figures.join(ID);
     draw::plot(&sw.rows, &line, &stem)?;
-    let cell_wall: f64 = sw.runs.values().map(|r| r.wall_s).sum();
     let timings = serde_json::json!({
         "sweep_wall_s": sw.wall_s,
         "sum_of_cell_wall_s_when_simulated": cell_wall,

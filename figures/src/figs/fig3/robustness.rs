@@ -1,7 +1,6 @@
 //! The robustness study: analysis variants on the cached series and a
 //! refined-resolution re-run of chosen γ rows.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// Class changes of the simulated cells when one analysis choice changes.

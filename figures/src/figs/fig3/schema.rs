@@ -1,6 +1,5 @@
 //! The Parquet schema of `phase_diagram.parquet` and the provenance metadata.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// The rows as a frame (the schema of `phase_diagram.parquet`).

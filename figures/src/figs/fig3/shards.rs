@@ -1,6 +1,5 @@
 //! Where a sweep reads and writes, and one share (`--shard I/N`) of it.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// Where a sweep reads and writes.

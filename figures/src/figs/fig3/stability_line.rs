@@ -1,6 +1,5 @@
 //! The linear-stability line `Pe_cr(γ)` of the homogeneous steady state.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// `Pe_cr` of both symmetry classes at one γ.
@@ -103,20 +102,11 @@ fn frame_line(df: &DataFrame) -> Result<Vec<PeCr>, FigError> {
 /// source hash, the `[stability]` settings, the base parameters and the γ
 /// values (`{:?}` of an `f64` round-trips exactly).
 pub fn line_key(cfg: &Config, gammas: &[f64]) -> String {
-    use sha2::{Digest, Sha256};
-    let mut h = Sha256::new();
-    h.update(b"porodrop fig3 pe_cr line v1\n");
-    h.update(
-        format!(
-            "solver {} revision {}\n",
-            solver::VERSION,
-            solver::SOLVER_REVISION
-        )
-        .as_bytes(),
-    );
-    h.update(format!("{:?}\n{:?}\n", cfg.stability, gammas).as_bytes());
-    h.update(cfg.base.params.to_toml().as_bytes());
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    let spec = format!("{:?}\n{:?}\n", cfg.stability, gammas);
+    solver_keyed_hash(
+        "porodrop fig3 pe_cr line v1",
+        &[spec.as_bytes(), cfg.base.params.to_toml().as_bytes()],
+    )
 }
 
 /// [`pe_cr_line`], read from `<cache>/pe_cr_<key>.parquet` when present

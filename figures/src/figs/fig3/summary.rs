@@ -1,6 +1,5 @@
 //! The key numbers of `summary.json` (the paper's claims about Fig. 3).
 
-#[allow(unused_imports)]
 use super::*;
 
 pub(super) fn near(a: f64, b: f64) -> bool {

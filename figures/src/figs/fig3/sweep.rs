@@ -1,6 +1,5 @@
 //! Running (or reading) the cells of a sweep in parallel and classifying them.
 
-#[allow(unused_imports)]
 use super::*;
 
 /// How to run.
