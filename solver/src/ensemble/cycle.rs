@@ -25,7 +25,12 @@
 //! orbit approached at `μ = 0.99` is then within `1e-4` (relative) when the
 //! residual has been below `1e-6` for five periods. That is far below what
 //! the classifier resolves (`relative_power_threshold` 1e-3 in power) and
-//! below the precision the mean speed is quoted to. The equivalence with
+//! below the precision the mean speed is quoted to. The certificate does
+//! not measure `μ`: an orbit approached with `μ` close to 1 can pass while
+//! still drifting (a cubic section interpolant, with a lower floor than this
+//! quadratic, let such a cell stop and miss its mean speed by 1e-2; the
+//! Floquet multipliers of a shooting solve would close this gap). The
+//! equivalence with
 //! full runs is checked cell by cell (`tests/tests/fig3_early_exit.rs`,
 //! the study in `figures/scenes/fig3_sweep_speed.md`).
 
