@@ -10,4 +10,5 @@ pub mod figs;
 pub mod io;
 pub mod plot;
 pub mod publish;
+pub mod sweep_bench;
 pub mod targets;

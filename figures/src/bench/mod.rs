@@ -56,18 +56,27 @@ use crate::error::FigError;
 use crate::figs::common::{bench_name, bench_plot_name, data_root, figure_dir, load_scene};
 use crate::io::write_atomic;
 use setting::Plan;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Sections added to `summary.json` after the work-precision study, as
-/// `(key, value)`: the hook for benches of other stages (e.g. the Fig. 3
-/// sweep's cost per cell, `crate::sweep_bench`), each called with `quick`
-/// and the progress logger. None yet.
+/// Further sections of the summary, `(key, value)`: the Fig. 3 sweep's cost
+/// per cell against batch size and per step ([`crate::sweep_bench`]), only in
+/// the full bench (the quick one runs inside `cargo xtask figures`). Its
+/// Parquet goes to `data_dir`, its plot beside the work-precision plot.
 fn extra_sections(
-    _quick: bool,
-    _log: &dyn Fn(String),
+    quick: bool,
+    data_dir: &Path,
+    fig_dir: &Path,
+    log: &dyn Fn(String),
 ) -> Result<Vec<(String, serde_json::Value)>, FigError> {
-    Ok(Vec::new())
+    if quick {
+        return Ok(Vec::new());
+    }
+    log("sweep section (ensemble stepping)".into());
+    Ok(vec![(
+        "sweep".into(),
+        crate::sweep_bench::run(false, data_dir, fig_dir)?,
+    )])
 }
 
 /// Entry point of `porodrop bench`: the full study, or (`quick`) the CI
@@ -97,7 +106,8 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
         lyapunov_per_s: starts.lyapunov_per_s,
     };
     let mut summary = summary::summary(&plan, &measured, t_all.elapsed().as_secs_f64());
-    for (key, value) in extra_sections(quick, &log)? {
+    let fig_dir = plot_stem.parent().unwrap_or(Path::new(".")).to_path_buf();
+    for (key, value) in extra_sections(quick, &data_dir, &fig_dir, &log)? {
         summary[key] = value;
     }
     let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
