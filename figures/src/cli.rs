@@ -29,6 +29,10 @@ enum Command {
     Simulate(SimulateArgs),
     /// Linear stability of the homogeneous steady state.
     Stability(StabilityArgs),
+    /// A periodic orbit by Newton shooting, with its Floquet multipliers.
+    Orbit(crate::orbit_cmd::OrbitArgs),
+    /// Continue an orbit branch in Pe from its Hopf point; writes Parquet.
+    Continue(crate::orbit_cmd::ContinueArgs),
     /// Build one figure target (fig1, fig2, fig4, fig5, appendix_b, report).
     Figure {
         /// Target id.
@@ -175,6 +179,8 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate_cmd(a),
         Command::Stability(a) => stability_cmd(a),
+        Command::Orbit(a) => crate::orbit_cmd::orbit_cmd(a),
+        Command::Continue(a) => crate::orbit_cmd::continue_cmd(a),
         Command::Figure { id, opts } if opts.shard.is_some() || opts.merge.is_some() => {
             if id != crate::figs::fig3::ID {
                 Err(FigError::Other(format!(

@@ -7,5 +7,6 @@ pub mod bench;
 pub mod cli;
 pub mod figs;
 pub mod io;
+pub mod orbit_cmd;
 pub mod plot;
 pub mod targets;

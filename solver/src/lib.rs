@@ -19,6 +19,7 @@ pub mod grid;
 pub mod initial;
 pub mod linalg;
 pub mod model;
+pub mod orbit;
 pub mod params;
 pub mod record;
 pub mod scene;

@@ -1,0 +1,292 @@
+//! `porodrop orbit` and `porodrop continue`: periodic orbits, their Floquet
+//! multipliers and branches in Pe (solver::orbit).
+
+use crate::figs::common::FigError;
+use serde_json::json;
+use solver::orbit::continuation::{continue_branch, BranchRun, ContinuationOptions};
+use solver::orbit::floquet::Multiplier;
+use solver::orbit::shooting::ShootingOptions;
+use solver::orbit::{guess, solve, Branch, Orbit};
+use solver::stability::Symmetry;
+use solver::{Model, Params};
+use std::time::Instant;
+
+/// Flags of `porodrop orbit`.
+#[derive(clap::Args, Debug)]
+pub struct OrbitArgs {
+    /// Péclet number.
+    #[arg(long, allow_hyphen_values = true)]
+    pub pe: f64,
+    /// Substrate friction γ (kg/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gamma: f64,
+    /// Branch: symmetric or antisymmetric.
+    #[arg(long, default_value = "symmetric")]
+    pub branch: String,
+    /// Number of Chebyshev nodes.
+    #[arg(long, default_value_t = 48)]
+    pub n: usize,
+    /// Target time step of the period map (s).
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Longest simulation for the starting guess (s).
+    #[arg(long = "t-max", default_value_t = 20000.0, allow_hyphen_values = true)]
+    pub t_max: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn check_positive(name: &str, v: f64) -> Result<(), FigError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(FigError::Other(format!(
+            "--{name} {v}: must be positive and finite"
+        )))
+    }
+}
+
+/// The multipliers as JSON rows.
+pub fn multipliers_json(ms: &[Multiplier]) -> serde_json::Value {
+    json!(ms
+        .iter()
+        .map(|m| json!({
+            "re": m.re, "im": m.im, "modulus": m.modulus, "argument_rad": m.argument_rad,
+            "exponent_1_s": m.exponent_1_s, "class": m.class, "purity": m.purity,
+            "trivial": m.trivial,
+        }))
+        .collect::<Vec<_>>())
+}
+
+/// The verdict on an orbit's stability, naming the unstable classes.
+pub fn verdict(o: &Orbit) -> String {
+    if o.floquet.stable() {
+        return "stable".into();
+    }
+    let mut classes = Vec::new();
+    for (c, name) in [
+        (Symmetry::Symmetric, "symmetric"),
+        (Symmetry::Antisymmetric, "antisymmetric"),
+    ] {
+        if o.floquet.leading(c).is_some_and(|m| m.modulus >= 1.0) {
+            classes.push(name);
+        }
+    }
+    format!("unstable against {} perturbations", classes.join(" and "))
+}
+
+/// A summary of an orbit as JSON.
+pub fn orbit_json(o: &Orbit, p: &Params) -> serde_json::Value {
+    let lead = |c| {
+        o.floquet.leading(c).map(|m: &Multiplier| {
+            json!({"modulus": m.modulus, "argument_rad": m.argument_rad, "exponent_1_s": m.exponent_1_s})
+        })
+    };
+    json!({
+        "pe": p.pe, "gamma": p.gamma, "n": p.n,
+        "branch": o.branch,
+        "period_s": o.period_s,
+        "steps": o.steps, "dt_s": o.dt_s, "scheme": o.scheme,
+        "position_amplitude_um": o.position_amplitude_um,
+        "c_amplitude": o.c_amplitude,
+        "drift_per_period_um": o.drift_um,
+        "newton_residual": o.residual,
+        "newton_iterations": o.iterations,
+        "tangent_maps": o.tangent_maps,
+        "symmetry_defect": o.symmetry_defect,
+        "trivial_multiplier_distance": o.floquet.trivial_distance,
+        "class_coupling": o.floquet.class_coupling,
+        "verdict": verdict(o),
+        "leading_symmetric": lead(Symmetry::Symmetric),
+        "leading_antisymmetric": lead(Symmetry::Antisymmetric),
+        "multipliers": multipliers_json(&o.floquet.multipliers),
+    })
+}
+
+/// `porodrop orbit`.
+pub fn orbit_cmd(a: OrbitArgs) -> Result<(), FigError> {
+    let branch = Branch::parse(&a.branch)?;
+    check_positive("dt", a.dt)?;
+    check_positive("t-max", a.t_max)?;
+    let p = Params {
+        pe: a.pe,
+        gamma: a.gamma,
+        n: a.n,
+        ..Params::default()
+    };
+    p.validate()?;
+    let model = Model::new(p.clone())?;
+    let t0 = Instant::now();
+    let g = guess::from_simulation(&model, branch, a.dt, a.t_max)?;
+    let t_guess = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let opts = ShootingOptions {
+        dt_s: a.dt,
+        ..ShootingOptions::default()
+    };
+    let o = solve(&model, branch, &g.x, g.period_s, &opts)?;
+    let t_shoot = t1.elapsed().as_secs_f64();
+    let mut out = orbit_json(&o, &p);
+    out["timing_s"] = json!({"guess": t_guess, "shooting_and_floquet": t_shoot, "guess_simulated_s": g.simulated_s});
+    if a.json {
+        println!("{out}");
+    } else {
+        let mut brief = out.clone();
+        brief["multipliers"] = multipliers_json(
+            &o.floquet
+                .multipliers
+                .iter()
+                .filter(|m| m.trivial.is_some() || m.modulus > 0.5)
+                .cloned()
+                .collect::<Vec<_>>(),
+        );
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&brief).unwrap_or_default()
+        );
+    }
+    Ok(())
+}
+
+/// Flags of `porodrop continue`.
+#[derive(clap::Args, Debug)]
+pub struct ContinueArgs {
+    /// Substrate friction γ (kg/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gamma: f64,
+    /// Lowest Pe kept (the branch starts at its Hopf point).
+    #[arg(long = "pe-from", allow_hyphen_values = true)]
+    pub pe_from: f64,
+    /// Highest Pe: the continuation stops beyond it.
+    #[arg(long = "pe-to", allow_hyphen_values = true)]
+    pub pe_to: f64,
+    /// Branch: symmetric or antisymmetric.
+    #[arg(long, default_value = "symmetric")]
+    pub branch: String,
+    /// Number of Chebyshev nodes.
+    #[arg(long, default_value_t = 48)]
+    pub n: usize,
+    /// Target time step of the period map (s).
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Output Parquet file (one row per branch point).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One row per branch point: the columns documented in data/README.md
+/// (`bifurcation/branches.parquet`).
+pub fn branch_frame(runs: &[(f64, &BranchRun)]) -> Result<polars::prelude::DataFrame, FigError> {
+    use polars::prelude::{Column, DataFrame};
+    let mut gamma = Vec::new();
+    let mut pe = Vec::new();
+    let mut br: Vec<String> = Vec::new();
+    let mut period = Vec::new();
+    let mut amp_x = Vec::new();
+    let mut amp_c = Vec::new();
+    let mut stable = Vec::new();
+    let (mut ls_mod, mut ls_arg, mut la_mod, mut la_arg) = (vec![], vec![], vec![], vec![]);
+    let (mut trivial, mut resid, mut dt) = (vec![], vec![], vec![]);
+    for (g, run) in runs {
+        for p in &run.points {
+            let o = &p.orbit;
+            gamma.push(*g);
+            pe.push(p.pe);
+            br.push(o.branch.name().to_string());
+            period.push(o.period_s);
+            amp_x.push(o.position_amplitude_um);
+            amp_c.push(o.c_amplitude);
+            stable.push(o.floquet.stable());
+            let s = o.floquet.leading(Symmetry::Symmetric);
+            let a = o.floquet.leading(Symmetry::Antisymmetric);
+            ls_mod.push(s.map_or(f64::NAN, |m| m.modulus));
+            ls_arg.push(s.map_or(f64::NAN, |m| m.argument_rad));
+            la_mod.push(a.map_or(f64::NAN, |m| m.modulus));
+            la_arg.push(a.map_or(f64::NAN, |m| m.argument_rad));
+            trivial.push(o.floquet.trivial_distance);
+            resid.push(o.residual);
+            dt.push(o.dt_s);
+        }
+    }
+    Ok(DataFrame::new_infer_height(vec![
+        Column::new("gamma_kg_s".into(), gamma),
+        Column::new("pe".into(), pe),
+        Column::new("branch".into(), br),
+        Column::new("period_s".into(), period),
+        Column::new("position_amplitude_um".into(), amp_x),
+        Column::new("c_amplitude".into(), amp_c),
+        Column::new("stable".into(), stable),
+        Column::new("lead_sym_modulus".into(), ls_mod),
+        Column::new("lead_sym_argument_rad".into(), ls_arg),
+        Column::new("lead_anti_modulus".into(), la_mod),
+        Column::new("lead_anti_argument_rad".into(), la_arg),
+        Column::new("trivial_distance".into(), trivial),
+        Column::new("newton_residual".into(), resid),
+        Column::new("dt_s".into(), dt),
+    ])?)
+}
+
+/// `porodrop continue`.
+pub fn continue_cmd(a: ContinueArgs) -> Result<(), FigError> {
+    let branch = Branch::parse(&a.branch)?;
+    check_positive("dt", a.dt)?;
+    if !(a.pe_from.is_finite() && a.pe_to.is_finite() && a.pe_from < a.pe_to) {
+        return Err(FigError::Other(format!(
+            "--pe-from {} --pe-to {}: need finite values with pe-from < pe-to",
+            a.pe_from, a.pe_to
+        )));
+    }
+    if a.out.extension().and_then(|e| e.to_str()) != Some("parquet") {
+        return Err(FigError::Other(format!(
+            "--out {}: the output file must end in .parquet",
+            a.out.display()
+        )));
+    }
+    let p = Params {
+        gamma: a.gamma,
+        n: a.n,
+        ..Params::default()
+    };
+    p.validate()?;
+    let opts = ContinuationOptions {
+        shooting: ShootingOptions {
+            dt_s: a.dt,
+            ..ShootingOptions::default()
+        },
+        ..ContinuationOptions::default()
+    };
+    let t0 = Instant::now();
+    let mut run = continue_branch(&p, branch, 0.0, a.pe_to, &opts)?;
+    let wall = t0.elapsed().as_secs_f64();
+    run.points
+        .retain(|pt| pt.pe >= a.pe_from && pt.pe <= a.pe_to);
+    let meta = vec![
+        ("porodrop.figure".to_string(), "continue".to_string()),
+        ("porodrop.version".into(), env!("CARGO_PKG_VERSION").into()),
+        (
+            "porodrop.git_commit".into(),
+            crate::figs::common::git_commit(),
+        ),
+        ("porodrop.n".into(), a.n.to_string()),
+        ("porodrop.dt_s".into(), a.dt.to_string()),
+        ("porodrop.branch".into(), branch.name().to_string()),
+    ];
+    let mut df = branch_frame(&[(a.gamma, &run)])?;
+    crate::io::write_parquet_atomic(&a.out, &mut df, &meta)?;
+    let out = json!({
+        "gamma": a.gamma, "branch": branch, "pe_hopf": run.pe_hopf,
+        "hopf_period_s": run.hopf_period_s, "points": run.points.len(),
+        "crossings": run.crossings, "stop": run.stop, "wall_s": wall,
+        "out": a.out.display().to_string(),
+    });
+    if a.json {
+        println!("{out}");
+    } else {
+        println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
+    }
+    Ok(())
+}

@@ -1,0 +1,202 @@
+//! Periodic orbits of the semi-discretisation: Newton shooting, Floquet
+//! multipliers split by the reflection `x -> L - x`, and continuation in Pe.
+//!
+//! - [`period_map`] — the fixed-step IMEX RK flow map with its exact
+//!   derivative stepped as one `2N × 2N` tangent block (faer matmul);
+//! - [`symmetry`] — reflection, neutral directions (shift, strain, total
+//!   regulator) and the orthonormal basis the orbit is sought in;
+//! - [`shooting`] — bordered Newton on `(y, T)` with a phase condition;
+//! - [`floquet`] — multipliers per symmetry class, trivial ones flagged;
+//! - [`guess`] — starting guesses from a simulation or a Hopf point;
+//! - [`continuation`] — a branch in Pe with step control and detection of
+//!   multipliers leaving the unit circle.
+//!
+//! The orbit found is a periodic orbit of the *discrete* map (the scheme at
+//! step `T/n`); its period and multipliers differ from the
+//! semi-discretisation's by the scheme's truncation error, which
+//! [`Orbit::period_error_s`]-style estimates (two steps) quantify where
+//! reported.
+
+pub mod continuation;
+pub mod floquet;
+pub mod guess;
+pub mod period_map;
+pub mod shooting;
+pub mod symmetry;
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::stability::Symmetry;
+use floquet::Floquet;
+use serde::Serialize;
+use shooting::{ShootingOptions, Shot};
+use symmetry::{reflect, Basis};
+
+/// The two orbit branches born at the HSS's Hopf points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Branch {
+    /// Reflection-symmetric oscillation (`c` even, `u` odd): the droplet does not move.
+    Symmetric,
+    /// The reflection maps the orbit onto itself shifted by half a period:
+    /// back-and-forth motion.
+    Antisymmetric,
+}
+
+impl Branch {
+    /// Parse `symmetric` / `antisymmetric`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "symmetric" => Ok(Branch::Symmetric),
+            "antisymmetric" => Ok(Branch::Antisymmetric),
+            other => Err(Error::Invalid(format!(
+                "unknown branch `{other}` (known: symmetric, antisymmetric)"
+            ))),
+        }
+    }
+
+    /// The name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Branch::Symmetric => "symmetric",
+            Branch::Antisymmetric => "antisymmetric",
+        }
+    }
+
+    /// The symmetry class of the Hopf mode this branch is born from.
+    pub fn class(self) -> Symmetry {
+        match self {
+            Branch::Symmetric => Symmetry::Symmetric,
+            Branch::Antisymmetric => Symmetry::Antisymmetric,
+        }
+    }
+}
+
+/// A periodic orbit with its Floquet spectrum and diagnostics.
+#[derive(Debug, Clone, Serialize)]
+pub struct Orbit {
+    /// Branch.
+    pub branch: Branch,
+    /// Period `T` (s).
+    pub period_s: f64,
+    /// Steps per period and step `T/n` (s).
+    pub steps: usize,
+    /// Step (s).
+    pub dt_s: f64,
+    /// Scheme of the flow map.
+    pub scheme: &'static str,
+    /// Half peak-to-peak of the position `X(0, t) = u(0, t)` over one period (µm).
+    pub position_amplitude_um: f64,
+    /// Half peak-to-peak of `c(0, t)` over one period.
+    pub c_amplitude: f64,
+    /// `u(0, T) - u(0, 0)` (µm): net displacement per period (0 for both branches).
+    pub drift_um: f64,
+    /// Newton residual `|Q_Wᵀ(Φ_T(x_0) - x_0)| / |y|`.
+    pub residual: f64,
+    /// Newton iterations and period maps with tangents.
+    pub iterations: usize,
+    /// Tangent-block period maps computed.
+    pub tangent_maps: usize,
+    /// Symmetry defect: for the symmetric branch `|Q_aᵀ x_0| / |Q_Wᵀ x_0|`;
+    /// for the antisymmetric branch `|Q_Wᵀ(R Φ_{T/2}(x_0) - x_0)| / |Q_Wᵀ x_0|`
+    /// (the half-period reflection symmetry).
+    pub symmetry_defect: f64,
+    /// Floquet multipliers.
+    pub floquet: Floquet,
+    /// The initial state `[u (µm); c]` on the orbit.
+    #[serde(skip)]
+    pub x0: Vec<f64>,
+}
+
+impl Orbit {
+    /// Assemble an orbit from a converged shot.
+    pub fn from_shot(
+        model: &Model,
+        basis: &Basis,
+        branch: Branch,
+        shot: Shot,
+        scheme: &'static str,
+    ) -> Result<Self> {
+        let n = model.n();
+        let c0 = model.params.c0;
+        let half_pp = |v: &[f64]| {
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            0.5 * (hi - lo)
+        };
+        let mut dev = shot.x0.clone();
+        dev[n..].iter_mut().for_each(|v| *v -= c0);
+        let yw = basis.w_coords(&dev);
+        let ynorm = yw.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let symmetry_defect = match branch {
+            Branch::Symmetric => {
+                let ya: f64 = yw[basis.sym.len()..]
+                    .iter()
+                    .map(|a| a * a)
+                    .sum::<f64>()
+                    .sqrt();
+                ya / ynorm
+            }
+            Branch::Antisymmetric => {
+                let r = reflect(&shot.x_half);
+                let d: Vec<f64> = r.iter().zip(&shot.x0).map(|(a, b)| a - b).collect();
+                let dw = basis.w_coords(&d);
+                dw.iter().map(|a| a * a).sum::<f64>().sqrt() / ynorm
+            }
+        };
+        let floquet = floquet::analyse(
+            &shot.monodromy,
+            basis.sym.len(),
+            basis.anti.len(),
+            shot.period_s,
+            branch == Branch::Symmetric,
+        )?;
+        let last = *shot.position_um.last().unwrap_or(&0.0);
+        Ok(Orbit {
+            branch,
+            period_s: shot.period_s,
+            steps: shot.steps,
+            dt_s: shot.period_s / shot.steps as f64,
+            scheme,
+            position_amplitude_um: half_pp(&shot.position_um),
+            c_amplitude: half_pp(&shot.c_left),
+            drift_um: last - shot.position_um[0],
+            residual: shot.residual,
+            iterations: shot.iterations,
+            tangent_maps: shot.tangent_maps,
+            symmetry_defect,
+            floquet,
+            x0: shot.x0,
+        })
+    }
+}
+
+/// Find the orbit of `branch` for `model` from a guess: Newton shooting,
+/// then its Floquet spectrum.
+pub fn solve(
+    model: &Model,
+    branch: Branch,
+    x_guess: &[f64],
+    t_guess: f64,
+    opts: &ShootingOptions,
+) -> Result<Orbit> {
+    let basis = Basis::new(model);
+    let mut map = period_map::FlowMap::new(model, crate::scheme::tableau::ars443())?;
+    let mut guess = x_guess.to_vec();
+    if branch == Branch::Symmetric {
+        symmetrise(&mut guess);
+    }
+    let shot = shooting::shoot(&mut map, &basis, &guess, t_guess, opts)?;
+    Orbit::from_shot(model, &basis, branch, shot, map.scheme())
+}
+
+/// `x <- (x + R x) / 2`: the symmetric part of a state.
+pub fn symmetrise(x: &mut [f64]) {
+    let r = reflect(x);
+    for (a, b) in x.iter_mut().zip(r) {
+        *a = 0.5 * (*a + b);
+    }
+}
