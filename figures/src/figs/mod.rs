@@ -14,6 +14,7 @@ pub mod fig3;
 pub mod fig4;
 pub mod fig5;
 pub mod report;
+pub mod transition;
 
 /// A figure target of the registry.
 pub struct FigureTarget {
@@ -49,5 +50,9 @@ pub const FIGURES: &[FigureTarget] = &[
     FigureTarget {
         id: appendix_b::ID,
         caption: "Regulator in the body reference frame and in the lab frame (Fig. 1's run)",
+    },
+    FigureTarget {
+        id: transition::ID,
+        caption: "Fig. 1's transition time against the seeded antisymmetric amplitude, predicted by the symmetric orbit's leading antisymmetric Floquet exponent",
     },
 ];

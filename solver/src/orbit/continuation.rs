@@ -420,6 +420,25 @@ pub fn continue_branch(
                 }
             }
         }
+        if std::env::var_os("PORODROP_ORBIT_DEBUG").is_some() {
+            let l = |cl| {
+                orbit
+                    .floquet
+                    .leading(cl)
+                    .map_or(f64::NAN, |m: &Multiplier| m.modulus)
+            };
+            eprintln!(
+                "branch {:?} pe {:.5} T {:.4} ampX {:.4} ampc {:.4} ds {ds:.3} it {iters} sym {:.5} anti {:.5} triv {:.1e}",
+                branch,
+                c.pe,
+                orbit.period_s,
+                orbit.position_amplitude_um,
+                orbit.c_amplitude,
+                l(Symmetry::Symmetric),
+                l(Symmetry::Antisymmetric),
+                orbit.floquet.trivial_distance
+            );
+        }
         prev = (c.y, c.tau, c.pe);
         points.push(BranchPoint { pe: c.pe, orbit });
         if c.pe > pe_max || c.pe < pe_min {
