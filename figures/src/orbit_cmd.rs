@@ -178,55 +178,96 @@ pub struct ContinueArgs {
     pub json: bool,
 }
 
+/// One branch point as stored (cache) and written (Parquet).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct BranchRow {
+    /// Substrate friction γ (kg/s).
+    pub gamma_kg_s: f64,
+    /// Péclet number.
+    pub pe: f64,
+    /// Branch name.
+    pub branch: String,
+    /// Period (s).
+    pub period_s: f64,
+    /// Half peak-to-peak of `X(0, t)` (µm).
+    pub position_amplitude_um: f64,
+    /// Half peak-to-peak of `c(0, t)`.
+    pub c_amplitude: f64,
+    /// All non-trivial multipliers inside the unit circle.
+    pub stable: bool,
+    /// Leading symmetric-class multiplier: modulus and argument (rad).
+    pub lead_sym: (f64, f64),
+    /// Leading antisymmetric-class multiplier: modulus and argument (rad).
+    pub lead_anti: (f64, f64),
+    /// Largest distance of a trivial multiplier from 1.
+    pub trivial_distance: f64,
+    /// Shooting residual.
+    pub newton_residual: f64,
+    /// Step of the period map (s).
+    pub dt_s: f64,
+}
+
+/// The rows of a branch run at friction `gamma`.
+pub fn branch_rows(gamma: f64, run: &BranchRun) -> Vec<BranchRow> {
+    run.points
+        .iter()
+        .map(|p| {
+            let o = &p.orbit;
+            let l = |c| {
+                o.floquet
+                    .leading(c)
+                    .map_or((f64::NAN, f64::NAN), |m: &Multiplier| {
+                        (m.modulus, m.argument_rad)
+                    })
+            };
+            BranchRow {
+                gamma_kg_s: gamma,
+                pe: p.pe,
+                branch: o.branch.name().to_string(),
+                period_s: o.period_s,
+                position_amplitude_um: o.position_amplitude_um,
+                c_amplitude: o.c_amplitude,
+                stable: o.floquet.stable(),
+                lead_sym: l(Symmetry::Symmetric),
+                lead_anti: l(Symmetry::Antisymmetric),
+                trivial_distance: o.floquet.trivial_distance,
+                newton_residual: o.residual,
+                dt_s: o.dt_s,
+            }
+        })
+        .collect()
+}
+
 /// One row per branch point: the columns documented in data/README.md
 /// (`bifurcation/branches.parquet`).
-pub fn branch_frame(runs: &[(f64, &BranchRun)]) -> Result<polars::prelude::DataFrame, FigError> {
+pub fn branch_frame(rows: &[BranchRow]) -> Result<polars::prelude::DataFrame, FigError> {
     use polars::prelude::{Column, DataFrame};
-    let mut gamma = Vec::new();
-    let mut pe = Vec::new();
-    let mut br: Vec<String> = Vec::new();
-    let mut period = Vec::new();
-    let mut amp_x = Vec::new();
-    let mut amp_c = Vec::new();
-    let mut stable = Vec::new();
-    let (mut ls_mod, mut ls_arg, mut la_mod, mut la_arg) = (vec![], vec![], vec![], vec![]);
-    let (mut trivial, mut resid, mut dt) = (vec![], vec![], vec![]);
-    for (g, run) in runs {
-        for p in &run.points {
-            let o = &p.orbit;
-            gamma.push(*g);
-            pe.push(p.pe);
-            br.push(o.branch.name().to_string());
-            period.push(o.period_s);
-            amp_x.push(o.position_amplitude_um);
-            amp_c.push(o.c_amplitude);
-            stable.push(o.floquet.stable());
-            let s = o.floquet.leading(Symmetry::Symmetric);
-            let a = o.floquet.leading(Symmetry::Antisymmetric);
-            ls_mod.push(s.map_or(f64::NAN, |m| m.modulus));
-            ls_arg.push(s.map_or(f64::NAN, |m| m.argument_rad));
-            la_mod.push(a.map_or(f64::NAN, |m| m.modulus));
-            la_arg.push(a.map_or(f64::NAN, |m| m.argument_rad));
-            trivial.push(o.floquet.trivial_distance);
-            resid.push(o.residual);
-            dt.push(o.dt_s);
-        }
-    }
+    let f = |name: &str, g: &dyn Fn(&BranchRow) -> f64| {
+        Column::new(name.into(), rows.iter().map(g).collect::<Vec<f64>>())
+    };
     Ok(DataFrame::new_infer_height(vec![
-        Column::new("gamma_kg_s".into(), gamma),
-        Column::new("pe".into(), pe),
-        Column::new("branch".into(), br),
-        Column::new("period_s".into(), period),
-        Column::new("position_amplitude_um".into(), amp_x),
-        Column::new("c_amplitude".into(), amp_c),
-        Column::new("stable".into(), stable),
-        Column::new("lead_sym_modulus".into(), ls_mod),
-        Column::new("lead_sym_argument_rad".into(), ls_arg),
-        Column::new("lead_anti_modulus".into(), la_mod),
-        Column::new("lead_anti_argument_rad".into(), la_arg),
-        Column::new("trivial_distance".into(), trivial),
-        Column::new("newton_residual".into(), resid),
-        Column::new("dt_s".into(), dt),
+        f("gamma_kg_s", &|r| r.gamma_kg_s),
+        f("pe", &|r| r.pe),
+        Column::new(
+            "branch".into(),
+            rows.iter()
+                .map(|r| r.branch.clone())
+                .collect::<Vec<String>>(),
+        ),
+        f("period_s", &|r| r.period_s),
+        f("position_amplitude_um", &|r| r.position_amplitude_um),
+        f("c_amplitude", &|r| r.c_amplitude),
+        Column::new(
+            "stable".into(),
+            rows.iter().map(|r| r.stable).collect::<Vec<bool>>(),
+        ),
+        f("lead_sym_modulus", &|r| r.lead_sym.0),
+        f("lead_sym_argument_rad", &|r| r.lead_sym.1),
+        f("lead_anti_modulus", &|r| r.lead_anti.0),
+        f("lead_anti_argument_rad", &|r| r.lead_anti.1),
+        f("trivial_distance", &|r| r.trivial_distance),
+        f("newton_residual", &|r| r.newton_residual),
+        f("dt_s", &|r| r.dt_s),
     ])?)
 }
 
@@ -275,7 +316,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<(), FigError> {
         ("porodrop.dt_s".into(), a.dt.to_string()),
         ("porodrop.branch".into(), branch.name().to_string()),
     ];
-    let mut df = branch_frame(&[(a.gamma, &run)])?;
+    let mut df = branch_frame(&branch_rows(a.gamma, &run))?;
     crate::io::write_parquet_atomic(&a.out, &mut df, &meta)?;
     let out = json!({
         "gamma": a.gamma, "branch": branch, "pe_hopf": run.pe_hopf,

@@ -4,7 +4,9 @@
 //! [`build_target`] returning its [`Outcome`].
 
 use crate::figs::common::{Ctx, FigError, Outcome};
-use crate::figs::{appendix_b, fig1, fig2, fig3, fig4, fig5, report, transition, FIGURES};
+use crate::figs::{
+    appendix_b, bifurcation, fig1, fig2, fig3, fig4, fig5, report, transition, FIGURES,
+};
 use std::time::Instant;
 
 /// Id of the report pseudo-target (`porodrop figure report`).
@@ -20,6 +22,7 @@ pub fn build_target(id: &str, ctx: &Ctx) -> Result<Outcome, FigError> {
         fig5::ID => fig5::build(ctx),
         appendix_b::ID => appendix_b::build(ctx),
         transition::ID => transition::build(ctx),
+        bifurcation::ID => bifurcation::build(ctx),
         REPORT => report::build(),
         other => {
             let mut known: Vec<&str> = FIGURES.iter().map(|f| f.id).collect();

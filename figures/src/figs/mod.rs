@@ -6,6 +6,7 @@
 //! `paper/REPRODUCTION.md` from the summaries and `paper/claims.toml`.
 
 pub mod appendix_b;
+pub mod bifurcation;
 pub mod cache;
 pub mod common;
 pub mod fig1;
@@ -50,6 +51,10 @@ pub const FIGURES: &[FigureTarget] = &[
     FigureTarget {
         id: appendix_b::ID,
         caption: "Regulator in the body reference frame and in the lab frame (Fig. 1's run)",
+    },
+    FigureTarget {
+        id: bifurcation::ID,
+        caption: "Periodic-orbit branches (symmetric, antisymmetric) against Pe for γ 1e-5 and 1e-4 kg/s: period, amplitude, Floquet stability, Hopf and secondary bifurcations",
     },
     FigureTarget {
         id: transition::ID,

@@ -12,8 +12,9 @@
 //! the trivial solution `y = 0` is excluded by the arclength equation.
 //! `∂Φ/∂Pe` is a forward difference of the period map (relative step 1e-7:
 //! error ≈ 1e-7 relative, enough for Newton; it does not move the solution).
-//! Later tangents are secants. `Δs` grows by 1.5 after a corrector that
-//! converged in ≤ 3 iterations and halves after a failure.
+//! Later tangents are secants. `Δs` grows by `growth` after a corrector that
+//! converged in ≤ 3 iterations (`growth`, default 1.5) and halves after a
+//! failure.
 
 use super::floquet::Multiplier;
 use super::period_map::FlowMap;
@@ -42,6 +43,8 @@ pub struct ContinuationOptions {
     pub ds_min: f64,
     /// Most points.
     pub max_points: usize,
+    /// Factor `Δs` grows by after a corrector that converged in ≤ 3 iterations.
+    pub growth: f64,
 }
 
 impl Default for ContinuationOptions {
@@ -52,6 +55,7 @@ impl Default for ContinuationOptions {
             ds_max: 0.5,
             ds_min: 1e-4,
             max_points: 60,
+            growth: 1.5,
         }
     }
 }
@@ -446,7 +450,7 @@ pub fn continue_branch(
             break;
         }
         if iters <= 3 {
-            ds = (ds * 1.5).min(opts.ds_max);
+            ds = (ds * opts.growth).min(opts.ds_max);
         }
     }
     Ok(BranchRun {
