@@ -5,6 +5,10 @@
 //! stable solid and unstable dashed, Hopf points and the points where a
 //! Floquet multiplier leaves the unit circle marked.
 //!
+//! Also the symmetric orbit at Pe 6.5, γ 1e-5 (the paper's resting droplet,
+//! claim `fig3.pe65_rest`): its leading antisymmetric exponent and the time
+//! a seed of 1e-6 needs to grow to order one at that rate.
+//!
 //! Every point is in `data/bifurcation/branches.parquet`; the crossings and
 //! Hopf points in `summary.json`. The branches are cached as JSON under
 //! `data/cache/bifurcation-<hash>.json`, keyed by the sha256 of the
@@ -19,7 +23,8 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use solver::orbit::continuation::{continue_branch, ContinuationOptions};
 use solver::orbit::shooting::ShootingOptions;
-use solver::orbit::Branch;
+use solver::orbit::{guess, solve, Branch};
+use solver::stability::Symmetry;
 use solver::Params;
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -241,6 +246,37 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         }
         extra.insert(format!("crossings_{tag}"), s.crossings.clone());
         extra.insert(format!("stop_{tag}"), serde_json::json!(s.stop));
+    }
+    // fig3.pe65_rest: the symmetric orbit at Pe 6.5, γ 1e-5 (N 48, as the
+    // Fig. 1 scene): its antisymmetric exponent and the time a 1e-6 seed
+    // needs to grow by 1e6 (to order one) at that rate.
+    let m65 = solver::Model::new(Params {
+        pe: 6.5,
+        gamma: 1e-5,
+        n: 48,
+        ..Params::default()
+    })?;
+    let dt = options().shooting.dt_s;
+    let g65 = guess::from_simulation(&m65, Branch::Symmetric, dt, 20000.0)?;
+    let o65 = solve(
+        &m65,
+        Branch::Symmetric,
+        &g65.x,
+        g65.period_s,
+        &options().shooting,
+    )?;
+    if let Some(mu) = o65.floquet.leading(Symmetry::Antisymmetric) {
+        numbers.insert("pe65_symmetric_orbit_period_s".into(), o65.period_s);
+        numbers.insert("pe65_antisymmetric_modulus".into(), mu.modulus);
+        numbers.insert("pe65_antisymmetric_exponent_1_s".into(), mu.exponent_1_s);
+        numbers.insert(
+            "pe65_growth_time_1e6_s".into(),
+            if mu.exponent_1_s > 0.0 {
+                (1e6f64).ln() / mu.exponent_1_s
+            } else {
+                f64::INFINITY
+            },
+        );
     }
     let sum = dir.join("summary.json");
     let mut m = summary_of(&numbers);
