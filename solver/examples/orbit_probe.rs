@@ -61,3 +61,40 @@ fn main() {
         );
     }
 }
+
+/// Cost and accuracy of the monodromy: (a) the tangent block, (b) central
+/// differences of the period map (4N maps), at the converged orbit.
+#[allow(dead_code)]
+pub fn compare(model: &Model, o: &solver::orbit::Orbit) {
+    use solver::orbit::period_map::FlowMap;
+    use solver::scheme::tableau::ars443;
+    let n2 = o.x0.len();
+    let h = o.period_s / o.steps as f64;
+    let mut map = FlowMap::new(model, ars443()).unwrap();
+    let t = Instant::now();
+    let mut x = o.x0.clone();
+    let mut block = vec![0.0; n2 * n2];
+    for j in 0..n2 {
+        block[j * n2 + j] = 1.0;
+    }
+    map.advance(&mut x, h, o.steps, Some((&mut block, n2)), |_, _| {})
+        .unwrap();
+    let ta = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let eps = 1e-6;
+    let mut maxdiff = 0.0f64;
+    for col in 0..n2 {
+        let run = |s: f64, map: &mut FlowMap| {
+            let mut y = o.x0.clone();
+            y[col] += s * eps;
+            map.advance(&mut y, h, o.steps, None, |_, _| {}).unwrap();
+            y
+        };
+        let (a, b) = (run(1.0, &mut map), run(-1.0, &mut map));
+        for i in 0..n2 {
+            maxdiff = maxdiff.max(((a[i] - b[i]) / (2.0 * eps) - block[col * n2 + i]).abs());
+        }
+    }
+    let tb = t.elapsed().as_secs_f64();
+    println!("monodromy: tangent block {ta:.3} s; central differences {tb:.3} s; max |difference| {maxdiff:.2e}");
+}

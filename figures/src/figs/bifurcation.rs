@@ -48,7 +48,7 @@ pub fn options() -> ContinuationOptions {
         ds0: 0.02,
         ds_max: 1.0,
         ds_min: 1e-3,
-        max_points: 40,
+        max_points: 100,
         growth: 2.0,
     }
 }
