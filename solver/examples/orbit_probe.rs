@@ -49,6 +49,9 @@ fn main() {
     );
     println!("amp X {:.6} um, amp c {:.6}, drift {:.2e}, sym defect {:.2e}, trivial dist {:.2e}, coupling {:.2e}",
         o.position_amplitude_um, o.c_amplitude, o.drift_um, o.symmetry_defect, o.floquet.trivial_distance, o.floquet.class_coupling);
+    if std::env::var_os("COMPARE").is_some() {
+        compare(&model, &o);
+    }
     for m in o
         .floquet
         .multipliers
