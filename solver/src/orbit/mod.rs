@@ -7,15 +7,16 @@
 //!   regulator) and the orthonormal basis the orbit is sought in;
 //! - [`shooting`] — bordered Newton on `(y, T)` with a phase condition;
 //! - [`floquet`] — multipliers per symmetry class, trivial ones flagged;
-//! - [`guess`] — starting guesses from a simulation or a Hopf point;
-//! - [`continuation`] — a branch in Pe with step control and detection of
+//! - [`guess`] — starting guesses from a simulated approach to the orbit;
+//! - [`continuation`] — a branch in Pe from its Hopf point (the Hopf
+//!   eigenvector and period `2π/ω`) with step control and detection of
 //!   multipliers leaving the unit circle.
 //!
 //! The orbit found is a periodic orbit of the *discrete* map (the scheme at
 //! step `T/n`); its period and multipliers differ from the
-//! semi-discretisation's by the scheme's truncation error, which
-//! [`Orbit::period_error_s`]-style estimates (two steps) quantify where
-//! reported.
+//! semi-discretisation's by the scheme's truncation error (ars443, third
+//! order: at Pe 6 the period moves by 1.8e-5 s and the leading multipliers
+//! by ≤ 4e-6 from step 0.05 s to 0.025 s; see `tests/tests/orbit_floquet.rs`).
 
 pub mod continuation;
 pub mod floquet;
