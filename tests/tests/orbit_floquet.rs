@@ -50,7 +50,7 @@ fn orbit(model: &Model, branch: Branch, dt: f64) -> Orbit {
 /// interpolation through four samples (bisection on the cubic).
 fn simulated_period(
     model: &Model,
-    x: &mut Vec<f64>,
+    x: &mut [f64],
     h: f64,
     t_total: f64,
     k: usize,
@@ -209,10 +209,10 @@ fn antisymmetric_orbit_at_pe6_is_reflection_symmetric_after_half_a_period() {
 }
 
 /// A perturbed symmetric orbit returns at the rate of its leading
-/// symmetric-class multiplier: the stroboscopic distance `d_k = |Q_Wᵀ(x(kT)
-/// - x_0)|` falls by `|μ_1|` per period once the next multiplier's share
-/// has died out (`|μ_2/μ_1|^k`; the perturbation is symmetric, and the
-/// orbit is stable within that class only).
+/// symmetric-class multiplier: the stroboscopic differences shrink by
+/// `|μ_1|` per period once the next multiplier's share has died out
+/// (`|μ_2/μ_1|^k`; the perturbation is symmetric, and the orbit is stable
+/// within that class only).
 #[test]
 fn stable_orbit_attracts_at_the_rate_of_its_leading_multiplier() {
     let m = model(48);
