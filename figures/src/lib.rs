@@ -8,6 +8,7 @@ pub mod cli;
 pub mod error;
 pub mod figs;
 pub mod io;
+pub mod orbit_cmd;
 pub mod plot;
 pub mod publish;
 pub mod sweep_bench;

@@ -6,6 +6,7 @@
 //! `paper/REPRODUCTION.md` from the summaries and `paper/claims.toml`.
 
 pub mod appendix_b;
+pub mod bifurcation;
 pub mod cache;
 pub mod common;
 pub mod fig1;
@@ -16,6 +17,7 @@ pub mod fig5;
 pub mod frames;
 pub mod paths;
 pub mod report;
+pub mod transition;
 
 /// A figure target of the registry.
 pub struct FigureTarget {
@@ -51,5 +53,13 @@ pub const FIGURES: &[FigureTarget] = &[
     FigureTarget {
         id: appendix_b::ID,
         caption: "Regulator in the body reference frame and in the lab frame (Fig. 1's run)",
+    },
+    FigureTarget {
+        id: bifurcation::ID,
+        caption: "Periodic-orbit branches (symmetric, antisymmetric) against Pe for γ 1e-5 and 1e-4 kg/s: period, amplitude, Floquet stability, Hopf and secondary bifurcations",
+    },
+    FigureTarget {
+        id: transition::ID,
+        caption: "Fig. 1's transition time against the seeded antisymmetric amplitude, predicted by the symmetric orbit's leading antisymmetric Floquet exponent",
     },
 ];
