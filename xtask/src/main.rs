@@ -118,9 +118,14 @@ fn parse(args: &[String]) -> Result<Task, String> {
     Ok(Task::Porodrop(base))
 }
 
-/// Workspace root: the parent of this crate's manifest directory.
+/// Workspace root: the parent of this crate's manifest directory, as cargo
+/// sets it when it runs `cargo xtask` (so a binary built in another checkout
+/// and reused from a copied `target/` still works on this one), else as it
+/// was when this crate was compiled.
 fn workspace_root() -> PathBuf {
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let here = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
     here.parent().map(PathBuf::from).unwrap_or(here)
 }
 
