@@ -25,6 +25,7 @@ pub mod scene;
 pub mod scheme;
 pub mod spectrum;
 pub mod stability;
+pub mod variant;
 
 /// Revision of the numerics: bump it whenever a change alters any computed
 /// number (scheme, model, grid, initial state, recording), so that cached

@@ -114,7 +114,10 @@ pub struct Mechanics {
 /// Immutable and shared by reference.
 #[derive(Debug, Clone)]
 pub struct Model {
-    /// The parameters this model was built from.
+    /// The paper-form parameters the operators are built from: the given
+    /// ones for the default variant, else `variant.paper_form(given)`
+    /// (`solver::variant`: each variant is the paper's equations at
+    /// other coefficients).
     pub params: Params,
     /// The grid.
     pub grid: Grid,
@@ -162,6 +165,7 @@ impl Model {
     /// Validate `params` and build the grid and constant operators.
     pub fn new(params: Params) -> Result<Self> {
         params.validate()?;
+        let params = params.variant.paper_form(&params);
         let grid = Grid::new(params.n, params.length_um)?;
         let n = grid.n;
         let (eta, b) = (params.eta_eff(), params.screening());

@@ -5,6 +5,7 @@
 //! (lengths µm, times s, masses kg).
 
 use crate::error::{Error, Result};
+use crate::variant::Variant;
 use serde::{Deserialize, Serialize};
 
 /// Physical and numerical parameters of one run.
@@ -39,6 +40,10 @@ pub struct Params {
     /// It only shifts the pressure by a constant, so it affects no
     /// observable but `p`; default 0.
     pub t0: f64,
+    /// Reading of the model equations (`solver::variant`); default the
+    /// paper's, which is left out of the TOML so default scenes keep their text.
+    #[serde(skip_serializing_if = "Variant::is_paper")]
+    pub variant: Variant,
 }
 
 impl Default for Params {
@@ -58,6 +63,7 @@ impl Default for Params {
             gamma: 1e-5,
             c0: 1.0,
             t0: 0.0,
+            variant: Variant::Paper,
         }
     }
 }
