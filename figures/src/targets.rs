@@ -4,7 +4,7 @@
 //! [`build_target`] returning its [`Outcome`].
 
 use crate::figs::common::{Ctx, FigError, Outcome};
-use crate::figs::{appendix_b, fig1, fig2, fig3, fig4, fig5, report, FIGURES};
+use crate::figs::{appendix_b, fig1, fig2, fig3, fig4, fig5, report, sensitivity, FIGURES};
 use std::time::Instant;
 
 /// Id of the report pseudo-target (`porodrop figure report`).
@@ -19,6 +19,7 @@ pub fn build_target(id: &str, ctx: &Ctx) -> Result<Outcome, FigError> {
         fig4::ID => fig4::build(ctx),
         fig5::ID => fig5::build(ctx),
         appendix_b::ID => appendix_b::build(ctx),
+        sensitivity::ID => sensitivity::build(ctx),
         REPORT => report::build(),
         other => {
             let mut known: Vec<&str> = FIGURES.iter().map(|f| f.id).collect();

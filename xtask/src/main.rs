@@ -14,7 +14,7 @@ usage: cargo xtask <target> [flags]
 
 targets:
   figures                 all figures            (porodrop figures [flags])
-  fig1 fig2 fig3 fig4 fig5 appendix_b
+  fig1 fig2 fig3 fig4 fig5 appendix_b sensitivity
                           one figure             (porodrop figure <name> [flags])
   bench                   benchmarks             (porodrop bench [flags])
   report                  the report             (porodrop figure report [flags])
@@ -31,7 +31,15 @@ flags (figure targets, bench, report):
 
 The single dev profile (opt-level 3) is used throughout; --release is never passed.";
 
-const FIGURES: [&str; 6] = ["fig1", "fig2", "fig3", "fig4", "fig5", "appendix_b"];
+const FIGURES: [&str; 7] = [
+    "fig1",
+    "fig2",
+    "fig3",
+    "fig4",
+    "fig5",
+    "appendix_b",
+    "sensitivity",
+];
 
 /// What to run.
 #[derive(Debug, PartialEq, Eq)]

@@ -14,6 +14,7 @@ pub mod fig3;
 pub mod fig4;
 pub mod fig5;
 pub mod report;
+pub mod sensitivity;
 
 /// A figure target of the registry.
 pub struct FigureTarget {
@@ -49,5 +50,9 @@ pub const FIGURES: &[FigureTarget] = &[
     FigureTarget {
         id: appendix_b::ID,
         caption: "Regulator in the body reference frame and in the lab frame (Fig. 1's run)",
+    },
+    FigureTarget {
+        id: sensitivity::ID,
+        caption: "Not a paper figure: elasticities of the key numbers in the Appendix C parameters, the single-parameter fix of each differing claim, the model variants",
     },
 ];

@@ -1,0 +1,604 @@
+//! The `sensitivity` target: where the paper's numbers come from.
+//!
+//! For the key numbers of Fig. 1 and of the linear stability of the HSS
+//! (γ = 1e-5 kg/s) and each Appendix C parameter it computes the elasticity
+//! `∂ ln q / ∂ ln p` with an error estimate; for each claim where ours
+//! differs from the paper, the factor on each single parameter that would
+//! reproduce the paper's value, and what that factor does to the claims that
+//! agree now; and the key numbers of every model variant
+//! (`solver::variant`). Methods and error analysis: [`study`] and
+//! [`measure`]. The scene is `figures/scenes/sensitivity.toml`; nothing of
+//! any other figure changes.
+//!
+//! Cached as a whole: the result is stored as JSON under
+//! `<data root>/cache/<key>/sensitivity.json`, `key` = SHA-256 of a tag, the
+//! solver revision, the canonical scene TOML and `paper/claims.toml` (the
+//! targets and verdicts come from it).
+
+pub mod draw;
+pub mod keys;
+pub mod measure;
+pub mod study;
+pub mod tables;
+
+use super::common::*;
+use super::report::{load_claims, Claim};
+use keys::{Hypothesis, KeyNumbers, KeySource, Param, Part, SimulationSource, KEYS};
+use polars::prelude::*;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use solver::initial::Perturbation;
+use solver::params::Params;
+use solver::scene::{RecordSpec, RunSpec};
+use solver::Scene;
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// Target id.
+pub const ID: &str = "sensitivity";
+
+/// The study's own options (`[study]` of the scene).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyOptions {
+    /// Smaller step `h_1` in `ln p` of the central differences (`h_2 = 2 h_1`).
+    pub log_step: f64,
+    /// Range of factors searched for a claim's fix.
+    pub factor_range: [f64; 2],
+    /// Nominal Pe of the rest claim (paper: 6.5).
+    pub rest_pe: f64,
+    /// Arnoldi steps of the antisymmetric Floquet multiplier (≥ 4).
+    pub arnoldi_steps: usize,
+    /// End of the symmetric-orbit runs (s).
+    pub symmetric_t_end_s: f64,
+    /// Measurement window of the symmetric-orbit runs (s).
+    pub symmetric_window_s: [f64; 2],
+    /// Saturated window at the end of the orbit runs (s).
+    pub saturated_window_s: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    params: Params,
+    initial: Perturbation,
+    run: RunSpec,
+    study: StudyOptions,
+}
+
+/// Nominal parameters, Fig. 1's protocol and the study options.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudySpec {
+    /// Nominal parameters (Fig. 1's: Pe 6, γ 1e-5, the scene's N).
+    pub params: Params,
+    /// Fig. 1's initial perturbation.
+    pub initial: Perturbation,
+    /// Fig. 1's scheme, step, span and sampling.
+    pub run: RunSpec,
+    /// See [`StudyOptions::log_step`].
+    pub log_step: f64,
+    /// See [`StudyOptions::factor_range`].
+    pub factor_range: [f64; 2],
+    /// See [`StudyOptions::rest_pe`].
+    pub rest_pe: f64,
+    /// See [`StudyOptions::arnoldi_steps`].
+    pub arnoldi_steps: usize,
+    /// See [`StudyOptions::symmetric_t_end_s`].
+    pub symmetric_t_end_s: f64,
+    /// See [`StudyOptions::symmetric_window_s`].
+    pub symmetric_window_s: [f64; 2],
+    /// See [`StudyOptions::saturated_window_s`].
+    pub saturated_window_s: f64,
+}
+
+impl StudySpec {
+    /// Parse and validate the scene text.
+    pub fn from_toml(text: &str) -> Result<Self, FigError> {
+        let f: SceneFile = toml::from_str(text).map_err(|e| FigError::Other(e.to_string()))?;
+        let o = &f.study;
+        let scene = Scene {
+            params: f.params.clone(),
+            initial: f.initial.clone(),
+            run: f.run.clone(),
+            record: RecordSpec::default(),
+        };
+        scene.validate()?;
+        let bad = |field: &str, why: &str| Err(FigError::Other(format!("study.{field}: {why}")));
+        if !(o.log_step > 0.0 && o.log_step <= 0.25) {
+            return bad("log_step", "must lie in (0, 0.25]");
+        }
+        let [lo, hi] = o.factor_range;
+        if !(lo > 0.0 && lo < 1.0 && hi > 1.0 && hi.is_finite()) {
+            return bad("factor_range", "must be [lo, hi] with 0 < lo < 1 < hi");
+        }
+        let [wa, wb] = o.symmetric_window_s;
+        if !(wa >= 0.0 && wb > wa && wb <= o.symmetric_t_end_s) {
+            return bad(
+                "symmetric_window_s",
+                "must be [a, b] with 0 <= a < b <= symmetric_t_end_s",
+            );
+        }
+        if !(o.saturated_window_s > 0.0 && o.saturated_window_s < f.run.t_end_s) {
+            return bad("saturated_window_s", "must lie in (0, run.t_end_s)");
+        }
+        if !(o.rest_pe > 0.0 && o.rest_pe.is_finite()) {
+            return bad("rest_pe", "must be positive");
+        }
+        if !(4..=40).contains(&o.arnoldi_steps) {
+            return bad("arnoldi_steps", "must lie in 4..=40");
+        }
+        Ok(StudySpec {
+            params: f.params,
+            initial: f.initial,
+            run: f.run,
+            log_step: o.log_step,
+            factor_range: o.factor_range,
+            rest_pe: o.rest_pe,
+            arnoldi_steps: o.arnoldi_steps,
+            symmetric_t_end_s: o.symmetric_t_end_s,
+            symmetric_window_s: o.symmetric_window_s,
+            saturated_window_s: o.saturated_window_s,
+        })
+    }
+
+    /// Fig. 1-like scene of the nominal parameters (for provenance).
+    pub fn scene(&self) -> Scene {
+        Scene {
+            params: self.params.clone(),
+            initial: self.initial.clone(),
+            run: self.run.clone(),
+            record: RecordSpec::default(),
+        }
+    }
+
+    fn canonical(&self) -> String {
+        let f = SceneFile {
+            params: self.params.clone(),
+            initial: self.initial.clone(),
+            run: self.run.clone(),
+            study: StudyOptions {
+                log_step: self.log_step,
+                factor_range: self.factor_range,
+                rest_pe: self.rest_pe,
+                arnoldi_steps: self.arnoldi_steps,
+                symmetric_t_end_s: self.symmetric_t_end_s,
+                symmetric_window_s: self.symmetric_window_s,
+                saturated_window_s: self.saturated_window_s,
+            },
+        };
+        toml::to_string(&f).expect("the scene serialises")
+    }
+}
+
+/// Key numbers as a map (`None` = not measurable).
+pub type Numbers = BTreeMap<String, Option<f64>>;
+
+fn numbers(k: &KeyNumbers) -> Numbers {
+    KEYS.iter()
+        .map(|key| {
+            let v = k.get(key);
+            (key.to_string(), v.is_finite().then_some(v))
+        })
+        .collect()
+}
+
+fn key_numbers_of(n: &Numbers) -> KeyNumbers {
+    let mut k = KeyNumbers::empty();
+    for (i, key) in KEYS.iter().enumerate() {
+        k.values[i] = n.get(*key).copied().flatten().unwrap_or(f64::NAN);
+    }
+    k
+}
+
+/// One row of the elasticity table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ElasticityRow {
+    /// Parameter name.
+    pub parameter: String,
+    /// Key number.
+    pub key: String,
+    /// Base value.
+    pub base: Option<f64>,
+    /// `D(h_1)`.
+    pub d_h1: Option<f64>,
+    /// `D(h_2)`.
+    pub d_h2: Option<f64>,
+    /// Richardson elasticity.
+    pub elasticity: Option<f64>,
+    /// Error estimate `|D(h_1) - D(h_2)|/3`.
+    pub error_estimate: Option<f64>,
+}
+
+/// One hypothesis with its key numbers and the claims it reproduces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HypothesisRow {
+    /// The claim it was searched for (empty for a variant).
+    pub claim: String,
+    /// Parameter name, or the variant name.
+    pub parameter: String,
+    /// The factor (`None` if no root in range).
+    pub factor: Option<f64>,
+    /// How the search ended (`found`, `no root in range`, …; `variant`).
+    pub status: String,
+    /// Key-number evaluations of the search.
+    pub evaluations: usize,
+    /// Key numbers at the hypothesis (empty without a root).
+    pub numbers: Numbers,
+    /// Claims reproduced that differ at the base.
+    pub fixes: Vec<String>,
+    /// Claims reproduced at the base that differ here.
+    pub breaks: Vec<String>,
+    /// Claims reproduced at the base whose key is not measurable here.
+    pub unmeasured: Vec<String>,
+    /// Claims reproduced here.
+    pub reproduced: Vec<String>,
+}
+
+/// Everything the study computes (the cached value).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Study {
+    /// Key numbers at the nominal parameters.
+    pub base: Numbers,
+    /// Claims reproduced at the nominal parameters.
+    pub base_reproduced: Vec<String>,
+    /// Elasticities.
+    pub elasticities: Vec<ElasticityRow>,
+    /// Root searches (one per differing claim and parameter).
+    pub roots: Vec<HypothesisRow>,
+    /// Model variants at the nominal parameters.
+    pub variants: Vec<HypothesisRow>,
+    /// Wall time of the computation (s).
+    pub wall_s: f64,
+}
+
+fn opt(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// `(fixes, breaks, unmeasured, reproduced)` of `k` against the claims
+/// reproduced at the base: a claim breaks when it is judged and differs; a
+/// base-reproduced claim whose key is not measurable here is `unmeasured`.
+fn classify(claims: &[Claim], base: &[String], k: &KeyNumbers) -> [Vec<String>; 4] {
+    let v = study::verdicts(claims, k);
+    let with = |want: Option<bool>| -> Vec<String> {
+        v.iter()
+            .filter(|x| x.2 == want)
+            .map(|x| x.0.clone())
+            .collect()
+    };
+    let (rep, differs, unknown) = (with(Some(true)), with(Some(false)), with(None));
+    let fixes = rep.iter().filter(|c| !base.contains(c)).cloned().collect();
+    let breaks = base
+        .iter()
+        .filter(|c| differs.contains(c))
+        .cloned()
+        .collect();
+    let unmeasured = base
+        .iter()
+        .filter(|c| unknown.contains(c))
+        .cloned()
+        .collect();
+    [fixes, breaks, unmeasured, rep]
+}
+
+/// Run the whole study on `jobs` threads.
+pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study, FigError> {
+    let start = Instant::now();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| FigError::Other(format!("thread pool: {e}")))?;
+    let src = SimulationSource { spec: spec.clone() };
+    pool.install(|| {
+        let base = study::evaluate_all(&src, &[Hypothesis::BASE], &Part::ALL)[0];
+        let [_, _, _, base_rep] = classify(claims, &[], &base);
+        let el = study::elasticities(&src, &base, spec.log_step);
+        let roots = study::roots(&src, claims, &base, &el, spec.factor_range);
+        let found: Vec<Hypothesis> = roots
+            .iter()
+            .filter(|r| r.factor.is_finite())
+            .map(study::root_hypothesis)
+            .collect();
+        let at_roots = study::evaluate_all(&src, &found, &Part::ALL);
+        let mut it = at_roots.iter();
+        let root_rows = roots
+            .iter()
+            .map(|r| {
+                let k = if r.factor.is_finite() {
+                    it.next().copied()
+                } else {
+                    None
+                };
+                let [fixes, breaks, unmeasured, reproduced] = k
+                    .map(|k| classify(claims, &base_rep, &k))
+                    .unwrap_or_default();
+                HypothesisRow {
+                    claim: r.claim.into(),
+                    parameter: r.param.name().into(),
+                    factor: opt(r.factor),
+                    status: r.status.into(),
+                    evaluations: r.evaluations,
+                    numbers: k.map(|k| numbers(&k)).unwrap_or_default(),
+                    fixes,
+                    breaks,
+                    unmeasured,
+                    reproduced,
+                }
+            })
+            .collect();
+        let vh = study::variant_hypotheses();
+        let vk = study::evaluate_all(&src, &vh, &Part::ALL);
+        let variants = vh
+            .iter()
+            .zip(&vk)
+            .map(|(h, k)| {
+                let [fixes, breaks, unmeasured, reproduced] = classify(claims, &base_rep, k);
+                HypothesisRow {
+                    claim: String::new(),
+                    parameter: h.variant.name().into(),
+                    factor: None,
+                    status: "variant".into(),
+                    evaluations: 1,
+                    numbers: numbers(k),
+                    fixes,
+                    breaks,
+                    unmeasured,
+                    reproduced,
+                }
+            })
+            .collect();
+        Ok(Study {
+            base: numbers(&base),
+            base_reproduced: base_rep,
+            elasticities: el
+                .iter()
+                .map(|e| ElasticityRow {
+                    parameter: e.param.name().into(),
+                    key: e.key.into(),
+                    base: opt(e.base),
+                    d_h1: opt(e.d_h1),
+                    d_h2: opt(e.d_h2),
+                    elasticity: opt(e.elasticity),
+                    error_estimate: opt(e.error),
+                })
+                .collect(),
+            roots: root_rows,
+            variants,
+            wall_s: start.elapsed().as_secs_f64(),
+        })
+    })
+}
+
+/// Cache key of the study (see the module doc).
+pub fn cache_key(spec: &StudySpec, claims_text: &str) -> String {
+    let mut h = Sha256::new();
+    h.update(b"porodrop sensitivity study v1\n");
+    h.update(
+        format!(
+            "solver {} revision {}\n",
+            solver::VERSION,
+            solver::SOLVER_REVISION
+        )
+        .as_bytes(),
+    );
+    h.update(spec.canonical().as_bytes());
+    h.update(claims_text.as_bytes());
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The study of the committed scene, from the cache or computed now;
+/// returns it with `(key, hit)`.
+pub fn cached(ctx: &Ctx) -> Result<(Study, (String, bool)), FigError> {
+    let path = scene_path(ID);
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| FigError::Other(format!("cannot read {}: {e}", path.display())))?;
+    let spec = StudySpec::from_toml(&text)
+        .map_err(|e| FigError::Other(format!("{}: {e}", path.display())))?;
+    let claims_path = super::report::claims_path();
+    let claims_text = std::fs::read_to_string(&claims_path)
+        .map_err(|e| FigError::Other(format!("cannot read {}: {e}", claims_path.display())))?;
+    let claims = load_claims()?.claim;
+    let key = cache_key(&spec, &claims_text);
+    let file = ctx.cache.dir(&key).join("sensitivity.json");
+    if !ctx.force {
+        if let Some(s) = std::fs::read_to_string(&file)
+            .ok()
+            .and_then(|t| serde_json::from_str::<Study>(&t).ok())
+        {
+            return Ok((s, (key, true)));
+        }
+    }
+    let s = compute(&spec, &claims, ctx.jobs)?;
+    let text = serde_json::to_string_pretty(&s).map_err(|e| FigError::Other(e.to_string()))?;
+    crate::io::write_atomic(&file, text.as_bytes())?;
+    Ok((s, (key, false)))
+}
+
+fn str_col(name: &str, v: Vec<String>) -> Column {
+    Column::new(name.into(), v)
+}
+
+fn f_col(name: &str, v: Vec<Option<f64>>) -> Column {
+    Column::new(
+        name.into(),
+        v.into_iter()
+            .map(|x| x.unwrap_or(f64::NAN))
+            .collect::<Vec<f64>>(),
+    )
+}
+
+/// `elasticities.parquet`.
+pub fn elasticity_frame(s: &Study) -> Result<DataFrame, FigError> {
+    let e = &s.elasticities;
+    Ok(DataFrame::new_infer_height(vec![
+        str_col("parameter", e.iter().map(|r| r.parameter.clone()).collect()),
+        str_col("key", e.iter().map(|r| r.key.clone()).collect()),
+        f_col("base", e.iter().map(|r| r.base).collect()),
+        f_col("d_h1", e.iter().map(|r| r.d_h1).collect()),
+        f_col("d_h2", e.iter().map(|r| r.d_h2).collect()),
+        f_col("elasticity", e.iter().map(|r| r.elasticity).collect()),
+        f_col(
+            "error_estimate",
+            e.iter().map(|r| r.error_estimate).collect(),
+        ),
+    ])?)
+}
+
+/// `hypotheses.parquet`: root searches, then variants.
+pub fn hypothesis_frame(s: &Study) -> Result<DataFrame, FigError> {
+    let rows: Vec<&HypothesisRow> = s.roots.iter().chain(&s.variants).collect();
+    let mut cols = vec![
+        str_col("claim", rows.iter().map(|r| r.claim.clone()).collect()),
+        str_col(
+            "parameter",
+            rows.iter().map(|r| r.parameter.clone()).collect(),
+        ),
+        f_col("factor", rows.iter().map(|r| r.factor).collect()),
+        str_col("status", rows.iter().map(|r| r.status.clone()).collect()),
+        Column::new(
+            "evaluations".into(),
+            rows.iter()
+                .map(|r| r.evaluations as u64)
+                .collect::<Vec<u64>>(),
+        ),
+        str_col("fixes", rows.iter().map(|r| r.fixes.join(" ")).collect()),
+        str_col("breaks", rows.iter().map(|r| r.breaks.join(" ")).collect()),
+        str_col(
+            "unmeasured",
+            rows.iter().map(|r| r.unmeasured.join(" ")).collect(),
+        ),
+    ];
+    for key in KEYS {
+        cols.push(f_col(
+            key,
+            rows.iter()
+                .map(|r| r.numbers.get(key).copied().flatten())
+                .collect(),
+        ));
+    }
+    Ok(DataFrame::new_infer_height(cols)?)
+}
+
+/// The summary: base key numbers, elasticities, the fix table and the variants.
+pub fn summary(s: &Study, hit: bool) -> BTreeMap<String, serde_json::Value> {
+    let mut m: BTreeMap<String, serde_json::Value> = BTreeMap::new();
+    for (k, v) in &s.base {
+        m.insert(k.clone(), serde_json::json!(v));
+    }
+    let mut el = serde_json::Map::new();
+    for r in &s.elasticities {
+        el.insert(
+            format!("{}.{}", r.key, r.parameter),
+            serde_json::json!({"value": r.elasticity, "error": r.error_estimate}),
+        );
+    }
+    m.insert("elasticity".into(), serde_json::Value::Object(el));
+    let fix = |r: &HypothesisRow| {
+        serde_json::json!({
+            "factor": r.factor, "status": r.status, "fixes": r.fixes, "breaks": r.breaks,
+            "unmeasured": r.unmeasured,
+        })
+    };
+    let mut roots = serde_json::Map::new();
+    for r in &s.roots {
+        roots.insert(format!("{}.{}", r.claim, r.parameter), fix(r));
+    }
+    m.insert("fix".into(), serde_json::Value::Object(roots));
+    let mut var = serde_json::Map::new();
+    for r in &s.variants {
+        let mut o = serde_json::Map::new();
+        for (k, v) in &r.numbers {
+            o.insert(k.clone(), serde_json::json!(v));
+        }
+        o.insert("fixes".into(), serde_json::json!(r.fixes));
+        o.insert("breaks".into(), serde_json::json!(r.breaks));
+        var.insert(r.parameter.clone(), serde_json::Value::Object(o));
+    }
+    m.insert("variant".into(), serde_json::Value::Object(var));
+    m.insert(
+        "base_reproduced".into(),
+        serde_json::json!(s.base_reproduced),
+    );
+    let single_fix = s
+        .roots
+        .iter()
+        .filter(|r| r.fixes.contains(&r.claim) && r.breaks.is_empty() && r.unmeasured.is_empty())
+        .count();
+    m.insert(
+        "single_fixes_breaking_nothing".into(),
+        serde_json::json!(single_fix),
+    );
+    m.insert("compute_wall_s".into(), serde_json::json!(s.wall_s));
+    m.insert("cache_hit".into(), serde_json::json!(hit));
+    m
+}
+
+/// The flat key numbers for the closing table and the snapshot test.
+pub fn flat_numbers(s: &Study) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    for (k, v) in &s.base {
+        if let Some(v) = v {
+            out.insert(k.clone(), *v);
+        }
+    }
+    for r in &s.variants {
+        for key in [
+            "pe_cr_antisymmetric",
+            "symmetric_period_s",
+            "antisymmetric_period_s",
+        ] {
+            if let Some(Some(v)) = r.numbers.get(key) {
+                out.insert(format!("variant.{}.{key}", r.parameter), *v);
+            }
+        }
+    }
+    out
+}
+
+/// The whole target.
+pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
+    let (s, run) = cached(ctx)?;
+    let spec_scene = {
+        let text =
+            std::fs::read_to_string(scene_path(ID)).map_err(|e| FigError::Other(e.to_string()))?;
+        StudySpec::from_toml(&text)?.scene()
+    };
+    let dir = data_dir(ID);
+    let ep = dir.join("elasticities.parquet");
+    let hp = dir.join("hypotheses.parquet");
+    write_frame(&ep, &mut elasticity_frame(&s)?, &spec_scene, ID)?;
+    write_frame(&hp, &mut hypothesis_frame(&s)?, &spec_scene, ID)?;
+    let stem = figure_dir().join(ID);
+    draw::plot(&s, &stem)?;
+    let sum = dir.join("summary.json");
+    write_summary(&sum, &summary(&s, run.1))?;
+    let md = report_path().with_file_name("SENSITIVITY.md");
+    crate::io::write_atomic(&md, tables::render(&s).as_bytes())?;
+    Ok(Outcome {
+        numbers: flat_numbers(&s),
+        runs: vec![run],
+        paths: vec![
+            ep,
+            hp,
+            stem.with_extension("png"),
+            stem.with_extension("svg"),
+            sum,
+            md,
+        ],
+    })
+}
+
+/// Keep the `Param` names in one place for the figure.
+pub fn param_names() -> Vec<&'static str> {
+    Param::ALL.iter().map(|p| p.name()).collect()
+}
+
+/// Key numbers of a stored row (for tests and the figure).
+pub fn row_key_numbers(n: &Numbers) -> KeyNumbers {
+    key_numbers_of(n)
+}
+
+/// The source used by the target (for tests: key numbers of one hypothesis).
+pub fn source(spec: &StudySpec) -> impl KeySource {
+    SimulationSource { spec: spec.clone() }
+}

@@ -1,0 +1,339 @@
+//! The study: elasticities by central differences with a Richardson error
+//! estimate, the single-parameter factor that brings each differing claim
+//! to the paper's value, and the key numbers of every model variant.
+//!
+//! **Elasticity** of a key number `q` in a parameter `p`:
+//! `E = ∂ ln q / ∂ ln p = (∂q/∂x) / q(0)` with `x = ln p`, from central
+//! differences `D(h) = (q(e^h) - q(e^-h)) / (2h q(0))` at `h_1` and
+//! `h_2 = 2 h_1` (differences of `q`, not of `ln q`, so that a growth
+//! exponent that changes sign within the step is still differentiated).
+//! `D(h) = E + c h² + O(h⁴)`, so `E ≈ (4 D(h_1) - D(h_2)) / 3` (Richardson)
+//! and `|D(h_1) - D(h_2)| / 3` estimates the error of `D(h_1)`; it is
+//! reported as the error estimate of `E` (conservative: the extrapolated
+//! value's own error is O(h⁴)). Measurement errors of `q` (see
+//! [`super::measure`]) enter as `δq / (q h_1)`; they are far below this for
+//! every number but `σ_as`, whose own error estimate is reported beside it.
+//!
+//! **Smallest single change.** For a differing claim with paper value `q*`,
+//! and each parameter, the factor `f ∈ [f_lo, f_hi]` with `q(f) = q*`:
+//! the linear estimate `x_0 = ln(q*/q)/E` gives the direction; the end
+//! `b = ln f_hi` or `ln f_lo` in that direction is evaluated, and if
+//! `q(b) - q*` has the sign of `q(1) - q*` there is no root on that side
+//! (this assumes `q` monotone in `ln p` over the range: a root beyond an
+//! even number of crossings would be missed). Otherwise the bracket `[0, b]`
+//! is refined by Illinois regula falsi to `|Δ ln f| ≤ 1e-3`. A linear
+//! estimate beyond `2 ln(f_hi)` is reported as out of range without a run.
+//! The claim "resting droplet at γ 1e-5, Pe 6.5" is read as `σ_as < 0` on
+//! the symmetric orbit at Pe 6.5 (the symmetric oscillation is then stable:
+//! the paper's "non-moving"); its root is where `σ_as = 0`, and the
+//! hypothesis is evaluated 1 % beyond it, on the resting side.
+
+use super::keys::{Hypothesis, KeyNumbers, KeySource, Param, Part};
+use crate::figs::report::{judge, Claim};
+use rayon::prelude::*;
+use solver::variant::Variant;
+
+/// The claims of `paper/claims.toml` this study judges, with the key number
+/// that answers each (the last two are derived indicators, see [`indicator`]).
+pub const JUDGED: [(&str, &str); 9] = [
+    ("fig1.symmetric_period", "symmetric_period_s"),
+    ("fig1.antisymmetric_period", "antisymmetric_period_s"),
+    ("fig1.transition_caption", "transition_time_s"),
+    ("fig1.transition_text", "transition_time_s"),
+    ("fig1.amplitude", "position_amplitude_um"),
+    ("fig1.max_speed", "max_speed_um_s"),
+    ("fig1.pe_cr", "pe_cr_antisymmetric"),
+    ("fig3.pe65_rest", "rest"),
+    ("fig3.hss_stable_gamma_1e-2", "hss_stable_gamma_1e-2"),
+];
+
+/// The differing claims whose single-parameter fixes are searched:
+/// `(claim id, key number, value to reach)`; `None` = the claim's paper value.
+pub const TO_FIX: [(&str, &str, Option<f64>); 5] = [
+    ("fig1.symmetric_period", "symmetric_period_s", None),
+    ("fig1.max_speed", "max_speed_um_s", None),
+    ("fig1.pe_cr", "pe_cr_antisymmetric", None),
+    ("fig1.transition_text", "transition_time_s", None),
+    ("fig3.pe65_rest", "rest_growth_pe6.5_1_s", Some(0.0)),
+];
+
+/// The key numbers whose elasticities are tabulated.
+pub const ELASTIC_KEYS: [&str; 11] = [
+    "pe_cr_antisymmetric",
+    "pe_cr_symmetric",
+    "onset_period_antisymmetric_s",
+    "onset_period_symmetric_s",
+    "symmetric_period_s",
+    "antisymmetric_growth_1_s",
+    "transition_time_s",
+    "antisymmetric_period_s",
+    "position_amplitude_um",
+    "max_speed_um_s",
+    "rest_growth_pe6.5_1_s",
+];
+
+/// The value answering a judged claim: a key number, or an indicator
+/// (1 = the paper's statement holds) for `rest` (σ_as(Pe 6.5) < 0 and
+/// the HSS stable at Pe 6.5, γ = 5e-4) and `hss_stable_gamma_1e-2`
+/// (every leading growth rate on the paper's Pe grid negative).
+pub fn indicator(k: &KeyNumbers, key: &str) -> f64 {
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    match key {
+        "rest" => {
+            let (g, g2) = (
+                k.get("rest_growth_pe6.5_1_s"),
+                k.get("max_growth_pe6.5_gamma_5e-4_1_s"),
+            );
+            if g.is_nan() || g2.is_nan() {
+                f64::NAN
+            } else {
+                flag(g < 0.0 && g2 < 0.0)
+            }
+        }
+        "hss_stable_gamma_1e-2" => {
+            let g = k.get("max_growth_gamma_1e-2_1_s");
+            if g.is_nan() {
+                f64::NAN
+            } else {
+                flag(g < 0.0)
+            }
+        }
+        other => k.get(other),
+    }
+}
+
+/// Verdict of every judged claim for `k`: `(claim id, value, reproduced?)`
+/// (`None` when not measurable).
+pub fn verdicts(claims: &[Claim], k: &KeyNumbers) -> Vec<(String, f64, Option<bool>)> {
+    JUDGED
+        .iter()
+        .filter_map(|(id, key)| {
+            let c = claims.iter().find(|c| c.id == *id)?;
+            let v = indicator(k, key);
+            let j = judge(c, Some(v));
+            let ok = match j.verdict {
+                "reproduced" => Some(true),
+                "differs" => Some(false),
+                _ => None,
+            };
+            Some((id.to_string(), v, ok))
+        })
+        .collect()
+}
+
+/// One elasticity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Elasticity {
+    /// Parameter.
+    pub param: Param,
+    /// Key number.
+    pub key: &'static str,
+    /// Base value of the key number.
+    pub base: f64,
+    /// `D(h_1)`.
+    pub d_h1: f64,
+    /// `D(h_2)`.
+    pub d_h2: f64,
+    /// Richardson-extrapolated elasticity.
+    pub elasticity: f64,
+    /// `|D(h_1) - D(h_2)| / 3`.
+    pub error: f64,
+}
+
+/// Evaluate `hyps` in parallel (order kept, so the result is the same at any thread count).
+pub fn evaluate_all(src: &dyn KeySource, hyps: &[Hypothesis], parts: &[Part]) -> Vec<KeyNumbers> {
+    hyps.par_iter().map(|h| src.key_numbers(h, parts)).collect()
+}
+
+/// The elasticities of [`ELASTIC_KEYS`] in every parameter of [`Param::ALL`].
+pub fn elasticities(src: &dyn KeySource, base: &KeyNumbers, h1: f64) -> Vec<Elasticity> {
+    let h2 = 2.0 * h1;
+    let mut hyps = Vec::new();
+    for p in Param::ALL {
+        for x in [h1, -h1, h2, -h2] {
+            hyps.push(Hypothesis::scaled(p, x.exp()));
+        }
+    }
+    let parts = [Part::Stability, Part::Symmetric, Part::Rest, Part::Orbit];
+    let ks = evaluate_all(src, &hyps, &parts);
+    let mut out = Vec::new();
+    for (i, p) in Param::ALL.iter().enumerate() {
+        let k = &ks[4 * i..4 * i + 4];
+        for key in ELASTIC_KEYS {
+            let q0 = base.get(key);
+            let q = |j: usize| k[j].get(key);
+            let d1 = (q(0) - q(1)) / (2.0 * h1 * q0);
+            let d2 = (q(2) - q(3)) / (2.0 * h2 * q0);
+            out.push(Elasticity {
+                param: *p,
+                key,
+                base: base.get(key),
+                d_h1: d1,
+                d_h2: d2,
+                elasticity: (4.0 * d1 - d2) / 3.0,
+                error: (d1 - d2).abs() / 3.0,
+            });
+        }
+    }
+    out
+}
+
+/// Outcome of one root search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Root {
+    /// Claim id.
+    pub claim: &'static str,
+    /// Parameter.
+    pub param: Param,
+    /// The factor (`NaN` if none in range).
+    pub factor: f64,
+    /// How the search ended.
+    pub status: &'static str,
+    /// Key-number evaluations spent.
+    pub evaluations: usize,
+}
+
+fn part_of(key: &str) -> Part {
+    match key {
+        "symmetric_period_s" | "antisymmetric_growth_1_s" => Part::Symmetric,
+        "rest_growth_pe6.5_1_s" => Part::Rest,
+        "pe_cr_antisymmetric" | "pe_cr_symmetric" => Part::Stability,
+        _ => Part::Orbit,
+    }
+}
+
+/// The factor on `param` that brings `key` to `target` (see the module doc).
+#[allow(clippy::too_many_arguments)]
+pub fn find_root(
+    src: &dyn KeySource,
+    claim: &'static str,
+    key: &'static str,
+    target: f64,
+    param: Param,
+    q0: f64,
+    elasticity: f64,
+    range: [f64; 2],
+) -> Root {
+    let parts = [part_of(key)];
+    let evals = std::cell::Cell::new(0usize);
+    let g = |x: f64| {
+        evals.set(evals.get() + 1);
+        src.key_numbers(&Hypothesis::scaled(param, x.exp()), &parts)
+            .get(key)
+            - target
+    };
+    let done = |factor: f64, status: &'static str, evaluations: usize| Root {
+        claim,
+        param,
+        factor,
+        status,
+        evaluations,
+    };
+    let g0 = q0 - target;
+    // Linear estimate of ln f: for a target 0 (a growth rate) in absolute terms.
+    let slope = elasticity * q0; // dq / d ln p
+    let x0 = -g0 / slope;
+    let (lo, hi) = (range[0].ln(), range[1].ln());
+    if !x0.is_finite() {
+        return done(f64::NAN, "insensitive", 0);
+    }
+    if x0 > 2.0 * hi || x0 < 2.0 * lo {
+        return done(f64::NAN, "out of range (linear estimate)", 0);
+    }
+    let mut b = if x0 > 0.0 { hi } else { lo };
+    let mut gb = g(b);
+    let mut tries = 0;
+    while gb.is_nan() && tries < 3 {
+        b *= 0.5;
+        gb = g(b);
+        tries += 1;
+    }
+    if gb.is_nan() {
+        return done(
+            f64::NAN,
+            "not measurable towards the range end",
+            evals.get(),
+        );
+    }
+    if gb.signum() == g0.signum() {
+        return done(f64::NAN, "no root in range", evals.get());
+    }
+    let (mut a, mut ga) = (0.0, g0);
+    let mut side = 0i8;
+    while (b - a).abs() > 1e-3 && evals.get() < 16 {
+        let m = (a * gb - b * ga) / (gb - ga);
+        let m = if (m - a) * (m - b) < 0.0 {
+            m
+        } else {
+            0.5 * (a + b)
+        };
+        let gm = g(m);
+        if gm.is_nan() {
+            return done(f64::NAN, "not measurable inside the bracket", evals.get());
+        }
+        if gm.signum() == gb.signum() {
+            b = m;
+            gb = gm;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = m;
+            ga = gm;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    let x = if ga.abs() < gb.abs() { a } else { b };
+    done(x.exp(), "found", evals.get())
+}
+
+/// Every root search of [`TO_FIX`] × [`Param::ALL`], in parallel.
+pub fn roots(
+    src: &dyn KeySource,
+    claims: &[Claim],
+    base: &KeyNumbers,
+    el: &[Elasticity],
+    range: [f64; 2],
+) -> Vec<Root> {
+    let mut jobs = Vec::new();
+    for (claim, key, target) in TO_FIX {
+        let target = target.or_else(|| claims.iter().find(|c| c.id == claim).map(|c| c.paper));
+        for p in Param::ALL {
+            jobs.push((claim, key, target.unwrap_or(f64::NAN), p));
+        }
+    }
+    jobs.par_iter()
+        .map(|&(claim, key, target, p)| {
+            let e = el
+                .iter()
+                .find(|e| e.param == p && e.key == key)
+                .map_or(f64::NAN, |e| e.elasticity);
+            find_root(src, claim, key, target, p, base.get(key), e, range)
+        })
+        .collect()
+}
+
+/// The hypothesis a found root stands for; the rest claim's 1 % beyond its
+/// root, away from the base (where σ_as > 0: ours moves).
+pub fn root_hypothesis(r: &Root) -> Hypothesis {
+    let mut f = r.factor;
+    if r.claim == "fig3.pe65_rest" {
+        f = if f > 1.0 { f * 1.01 } else { f / 1.01 };
+    }
+    Hypothesis::scaled(r.param, f)
+}
+
+/// The model variants, each at the nominal parameters.
+pub fn variant_hypotheses() -> Vec<Hypothesis> {
+    Variant::ALL
+        .iter()
+        .map(|&v| Hypothesis {
+            variant: v,
+            scale: None,
+        })
+        .collect()
+}
