@@ -244,7 +244,7 @@ pub fn pe_critical(
 ) -> (f64, f64) {
     let g = |pe: f64| class_growth(&h.params(base, pe, gamma), sym);
     let (mut a, mut ga) = (step, g(step).0);
-    if !(ga < 0.0) {
+    if ga.is_nan() || ga >= 0.0 {
         return (f64::NAN, f64::NAN);
     }
     let mut b = a;
@@ -261,7 +261,7 @@ pub fn pe_critical(
         a = b;
         ga = gb;
     }
-    if !(gb > 0.0) {
+    if gb.is_nan() || gb <= 0.0 {
         return (f64::INFINITY, f64::NAN);
     }
     // Illinois: regula falsi that halves the retained end's value.

@@ -228,7 +228,7 @@ pub fn growth_on_symmetric_orbit(p: &Params, s: &StudySpec) -> Option<SymmetricG
         }
         let nw = norm(&w);
         h[(j + 1, j)] = nw;
-        if !(nw > 0.0) {
+        if nw.is_nan() || nw <= 0.0 {
             return None;
         }
         w.iter_mut().for_each(|x| *x /= nw);
@@ -296,7 +296,7 @@ pub fn orbit_numbers(p: &Params, s: &StudySpec) -> Option<OrbitNumbers> {
     };
     let amp = amp_of(ta, tb)?;
     let (a1, a2) = (amp_of(ta, tm)?, amp_of(tm, tb)?);
-    if !(amp > 0.0) || (a1 - a2).abs() > 1e-3 * amp {
+    if amp.is_nan() || amp <= 0.0 || (a1 - a2).abs() > 1e-3 * amp {
         return None;
     }
     let vmax = refined_max(&t, &v, ta, tb, 1.0)?.max(refined_max(&t, &v, ta, tb, -1.0)?);
