@@ -411,6 +411,9 @@ pub fn cached(ctx: &Ctx) -> Result<(Study, (String, bool)), FigError> {
     let s = compute(&spec, &claims, ctx.jobs)?;
     let text = serde_json::to_string_pretty(&s).map_err(|e| FigError::Other(e.to_string()))?;
     crate::io::write_atomic(&file, text.as_bytes())?;
+    // Return what a cache hit will read back (serde_json's parser may differ
+    // from the printed value in the last bit), so that hit and miss agree.
+    let s = serde_json::from_str(&text).map_err(|e| FigError::Other(e.to_string()))?;
     Ok((s, (key, false)))
 }
 
