@@ -65,13 +65,19 @@ pub fn plan(data: &Path, figs: &Path, paper: &Path) -> Result<Vec<(PathBuf, Path
         .collect();
     pngs.sort();
     let dest = paper.join("figures");
-    Ok(pngs
+    let mut copies: Vec<(PathBuf, PathBuf)> = pngs
         .into_iter()
         .map(|p| {
             let name = p.file_name().map(|n| n.to_os_string()).unwrap_or_default();
             (p, dest.join(name))
         })
-        .collect())
+        .collect();
+    // Generated Markdown beside the report (the sensitivity study's tables).
+    let side = figs.parent().unwrap_or(figs).join("SENSITIVITY.md");
+    if side.is_file() {
+        copies.push((side, paper.join("SENSITIVITY.md")));
+    }
+    Ok(copies)
 }
 
 /// Copy the generated figures and render the report into `paper/`;

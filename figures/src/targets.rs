@@ -5,7 +5,8 @@
 
 use crate::figs::common::{Ctx, FigError, Outcome};
 use crate::figs::{
-    appendix_b, bifurcation, fig1, fig2, fig3, fig4, fig5, report, transition, FIGURES,
+    appendix_b, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity, transition,
+    FIGURES,
 };
 use std::time::Instant;
 
@@ -23,6 +24,7 @@ pub fn build_target(id: &str, ctx: &Ctx) -> Result<Outcome, FigError> {
         appendix_b::ID => appendix_b::build(ctx),
         transition::ID => transition::build(ctx),
         bifurcation::ID => bifurcation::build(ctx),
+        sensitivity::ID => sensitivity::build(ctx),
         REPORT => report::build(),
         other => {
             let mut known: Vec<&str> = FIGURES.iter().map(|f| f.id).collect();

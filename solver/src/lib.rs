@@ -27,6 +27,7 @@ pub mod scene;
 pub mod scheme;
 pub mod spectrum;
 pub mod stability;
+pub mod variant;
 
 /// Revision of the numerics: the SHA-256 (hex) of the solver's sources,
 /// taken at build time by `solver/build.rs` (every file under `src/`, the

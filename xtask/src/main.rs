@@ -14,7 +14,7 @@ usage: cargo xtask <target> [flags]
 
 targets:
   figures                 all figures            (porodrop figures [flags])
-  fig1 fig2 fig3 fig4 fig5 appendix_b bifurcation transition
+  fig1 fig2 fig3 fig4 fig5 appendix_b bifurcation transition sensitivity
                           one figure             (porodrop figure <name> [flags])
   bench                   benchmarks             (porodrop bench [--quick] [--out DIR])
   report                  the report             (porodrop figure report [flags])
@@ -38,7 +38,7 @@ in data/paper/); only `publish` writes the committed paper/.
 
 The single dev profile (opt-level 3) is used throughout; --release is never passed.";
 
-const FIGURES: [&str; 8] = [
+const FIGURES: [&str; 9] = [
     "fig1",
     "fig2",
     "fig3",
@@ -47,6 +47,7 @@ const FIGURES: [&str; 8] = [
     "appendix_b",
     "bifurcation",
     "transition",
+    "sensitivity",
 ];
 
 /// What to run.

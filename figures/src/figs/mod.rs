@@ -18,6 +18,7 @@ pub mod frames;
 pub mod paths;
 pub mod report;
 pub mod transition;
+pub mod sensitivity;
 
 /// A figure target of the registry.
 pub struct FigureTarget {
@@ -61,5 +62,9 @@ pub const FIGURES: &[FigureTarget] = &[
     FigureTarget {
         id: transition::ID,
         caption: "Fig. 1's transition time against the seeded antisymmetric amplitude, predicted by the symmetric orbit's leading antisymmetric Floquet exponent",
+    },
+    FigureTarget {
+        id: sensitivity::ID,
+        caption: "Not a paper figure: elasticities of the key numbers in the Appendix C parameters, the single-parameter fix of each differing claim, the model variants",
     },
 ];
