@@ -196,7 +196,9 @@ fn r(v: Option<f64>, step: f64) -> String {
     match v {
         Some(v) => {
             let digits = (-step.log10().floor()).max(0.0) as usize;
-            format!("{:.*}", digits, (v / step).round() * step)
+            // `+ 0.0` maps a rounded −0 to +0: the sign of a value that
+            // rounds to zero is round-off, not a number to snapshot.
+            format!("{:.*}", digits, (v / step).round() * step + 0.0)
         }
         None => "none".into(),
     }
