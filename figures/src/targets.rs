@@ -5,8 +5,7 @@
 
 use crate::figs::common::{Ctx, FigError, Outcome};
 use crate::figs::{
-    appendix_b, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity, transition,
-    FIGURES,
+    appendix_b, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity, transition, FIGURES,
 };
 use std::time::Instant;
 

@@ -17,8 +17,8 @@ pub mod fig5;
 pub mod frames;
 pub mod paths;
 pub mod report;
-pub mod transition;
 pub mod sensitivity;
+pub mod transition;
 
 /// A figure target of the registry.
 pub struct FigureTarget {
