@@ -264,31 +264,16 @@ pub fn pe_critical(
     if gb.is_nan() || gb <= 0.0 {
         return (f64::INFINITY, f64::NAN);
     }
-    // Illinois: regula falsi that halves the retained end's value.
-    let mut side = 0i8;
+    let mut it = Illinois::new(a, ga, b, gb);
     for _ in 0..100 {
-        if b - a <= tol {
+        if it.b - it.a <= tol {
             break;
         }
-        let m = (a * gb - b * ga) / (gb - ga);
-        let m = if m > a && m < b { m } else { 0.5 * (a + b) };
+        let m = it.propose();
         let gm = g(m).0;
-        if gm > 0.0 {
-            b = m;
-            gb = gm;
-            if side == 1 {
-                ga *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = m;
-            ga = gm;
-            if side == -1 {
-                gb *= 0.5;
-            }
-            side = -1;
-        }
+        it.update(m, gm, gm > 0.0);
     }
+    let (a, b) = (it.a, it.b);
     let pe = 0.5 * (a + b);
     (pe, g(pe).1)
 }
@@ -371,5 +356,66 @@ impl KeySource for SimulationSource {
             }
         }
         k
+    }
+}
+
+/// Illinois regula falsi on a bracket `[a, b]` whose values `ga`, `gb` have
+/// opposite signs: secant steps, and the value of an end kept twice in a row
+/// is halved (so the bracket shrinks from both sides).
+pub(super) struct Illinois {
+    /// One end of the bracket.
+    pub a: f64,
+    /// The other end.
+    pub b: f64,
+    /// The function's value at `a`.
+    pub ga: f64,
+    /// The function's value at `b`.
+    pub gb: f64,
+    /// Which end was replaced last (1: `b`, -1: `a`, 0: none yet).
+    side: i8,
+}
+
+impl Illinois {
+    /// The bracket `[a, b]` with its values.
+    pub fn new(a: f64, ga: f64, b: f64, gb: f64) -> Self {
+        Illinois {
+            a,
+            b,
+            ga,
+            gb,
+            side: 0,
+        }
+    }
+
+    /// The next point: the secant root, or the midpoint where that root
+    /// falls outside the bracket (or is not finite).
+    pub fn propose(&self) -> f64 {
+        let (a, b) = (self.a, self.b);
+        let m = (a * self.gb - b * self.ga) / (self.gb - self.ga);
+        if (m - a) * (m - b) < 0.0 {
+            m
+        } else {
+            0.5 * (a + b)
+        }
+    }
+
+    /// Put `(m, gm)` in place of `b` (`replaces_b`, `gm` has `b`'s sign) or
+    /// of `a`, halving the other end's value if it was kept last time too.
+    pub fn update(&mut self, m: f64, gm: f64, replaces_b: bool) {
+        if replaces_b {
+            self.b = m;
+            self.gb = gm;
+            if self.side == 1 {
+                self.ga *= 0.5;
+            }
+            self.side = 1;
+        } else {
+            self.a = m;
+            self.ga = gm;
+            if self.side == -1 {
+                self.gb *= 0.5;
+            }
+            self.side = -1;
+        }
     }
 }

@@ -28,7 +28,7 @@
 //! the paper's "non-moving"); its root is where `σ_as = 0`, and the
 //! hypothesis is evaluated 1 % beyond it, on the resting side.
 
-use super::keys::{Hypothesis, KeyNumbers, KeySource, Param, Part};
+use super::keys::{Hypothesis, Illinois, KeyNumbers, KeySource, Param, Part};
 use crate::figs::report::{judge, Claim, Verdict};
 use rayon::prelude::*;
 use solver::variant::Variant;
@@ -258,35 +258,16 @@ pub fn find_root(
     if gb.signum() == g0.signum() {
         return done(f64::NAN, "no root in range", evals.get());
     }
-    let (mut a, mut ga) = (0.0, g0);
-    let mut side = 0i8;
-    while (b - a).abs() > 1e-3 && evals.get() < 16 {
-        let m = (a * gb - b * ga) / (gb - ga);
-        let m = if (m - a) * (m - b) < 0.0 {
-            m
-        } else {
-            0.5 * (a + b)
-        };
+    let mut it = Illinois::new(0.0, g0, b, gb);
+    while (it.b - it.a).abs() > 1e-3 && evals.get() < 16 {
+        let m = it.propose();
         let gm = g(m);
         if gm.is_nan() {
             return done(f64::NAN, "not measurable inside the bracket", evals.get());
         }
-        if gm.signum() == gb.signum() {
-            b = m;
-            gb = gm;
-            if side == 1 {
-                ga *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = m;
-            ga = gm;
-            if side == -1 {
-                gb *= 0.5;
-            }
-            side = -1;
-        }
+        it.update(m, gm, gm.signum() == it.gb.signum());
     }
+    let (a, b, ga, gb) = (it.a, it.b, it.ga, it.gb);
     let x = if ga.abs() < gb.abs() { a } else { b };
     done(x.exp(), "found", evals.get())
 }
