@@ -92,13 +92,19 @@ pub fn run_all(ctx: &Ctx) -> Result<(), FigError> {
         println!("{:<11} {:>7.1} s  cache {}", f.id, wall, cache_word(&o));
         rows.push((f.id, wall, o));
     }
-    // The quick work-precision benchmark (not cached: it measures time).
+    // The quick work-precision benchmark: re-used only while solver, bench
+    // code, scene and machine are those it was measured with, and then said
+    // so (crate::bench::cache).
     let start = Instant::now();
-    crate::bench::bench(true, None)?;
-    let bench_wall = start.elapsed().as_secs_f64();
+    let (prov, reused) = crate::bench::quick_for_figures(ctx.force)?;
+    let when = prov["measured_at_utc"].as_str().unwrap_or("?");
+    let on = prov["machine"].as_str().unwrap_or("?");
     println!(
-        "{:<11} {:>7.1} s  (bench --quick, not cached)",
-        "bench", bench_wall
+        "{:<11} {:>7.1} s  cache {} (bench --quick: timings measured {when} on {on}{})",
+        "bench",
+        start.elapsed().as_secs_f64(),
+        if reused { "hit" } else { "miss" },
+        if reused { ", re-used" } else { "" }
     );
     let rep = report::build()?;
     for p in &rep.paths {

@@ -40,8 +40,10 @@
 //! on every window), [`fig1_target`] (the 4000 s scene), [`summary`]
 //! (`summary.json`), [`output`] (Parquet and plot). Further sections of the
 //! summary (the Fig. 3 sweep's cost: `crate::sweep_bench`) plug in at
-//! [`extra_sections`].
+//! [`extra_sections`]. [`cache`]: when `figures` re-uses the quick bench
+//! instead of re-measuring it, and the `provenance` it records.
 
+pub mod cache;
 mod fig1_target;
 mod output;
 mod run;
@@ -110,8 +112,30 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
     for (key, value) in extra_sections(quick, &data_dir, &fig_dir, &log)? {
         summary[key] = value;
     }
+    summary["provenance"] = cache::provenance(&cache::bench_key(quick)?);
     let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
     write_atomic(&data_dir.join("summary.json"), text.as_bytes())?;
     println!("{text}");
     Ok(())
+}
+
+/// What [`quick_for_figures`] did: the bench's `provenance` and whether it
+/// was re-used (`true`) or measured now (`false`).
+pub type QuickBench = (serde_json::Value, bool);
+
+/// The quick bench as `porodrop figures` runs it: re-used from
+/// `data/bench_quick/` when its key matches ([`cache`]; never with `force`),
+/// else measured now.
+pub fn quick_for_figures(force: bool) -> Result<QuickBench, FigError> {
+    let key = cache::bench_key(true)?;
+    if !force {
+        if let Some(p) = cache::hit(true, &key) {
+            return Ok((p, true));
+        }
+    }
+    bench(true, None)?;
+    let p = cache::hit(true, &key).ok_or_else(|| {
+        FigError::Other("the quick bench ran but its summary.json has no matching key".into())
+    })?;
+    Ok((p, false))
 }

@@ -99,6 +99,7 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
          time includes set-up (factorisations).\n",
         jtext(s.get("bench_wall_s"))
     );
+    provenance_note(out, &s);
     let _ = writeln!(
         out,
         "| row | scheme, N, step / tolerance | window | error | wall time (s) | speed-up vs the paper scheme |\n\
@@ -421,5 +422,31 @@ fn lyapunov_side_by_side(
         g("lyapunov_fit_to_s"),
         g("lyapunov_fit_r2"),
         fmt_value(b / f),
+    );
+}
+
+/// When and on what the bench's timings were measured, and that `figures`
+/// re-uses them while nothing that shapes them changed
+/// (`crate::bench::cache`).
+fn provenance_note(out: &mut String, s: &serde_json::Value) {
+    let Some(p) = s.get("provenance") else {
+        let _ = writeln!(
+            out,
+            "Timings: no provenance recorded (written by an older build).\n"
+        );
+        return;
+    };
+    let rev = p["solver_revision"].as_str().unwrap_or("?");
+    let _ = writeln!(
+        out,
+        "**Timings measured {} on {}** (solver revision `{}`). They are one \
+         measurement, not re-taken by every run: `porodrop figures` re-uses the \
+         quick bench's files while the solver, the bench's code, the compiler, \
+         the bench scene and the machine (CPU model and count) are those they \
+         were measured with (it prints `cache hit` for the bench then); any \
+         change re-measures, and `--force` always does.\n",
+        p["measured_at_utc"].as_str().unwrap_or("?"),
+        p["machine"].as_str().unwrap_or("?"),
+        &rev[..12.min(rev.len())]
     );
 }
