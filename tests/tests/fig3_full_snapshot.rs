@@ -1,22 +1,51 @@
-//! The full Fig. 3 sweep's key numbers as an insta snapshot.
+//! The full Fig. 3 sweep's key numbers, as an ordinary test of
+//! `cargo test --workspace`.
 //!
-//! The sweep (212 simulated cells of 10 000 s) takes minutes, so this test
-//! does not run it: it reads `data/fig3/summary.json` written by
-//! `cargo xtask figures` (or `cargo xtask fig3`) and is `#[ignore]`d by
-//! default. `.ci/run` runs it right after `cargo xtask figures` with
-//! `cargo test -p porodrop-tests --test fig3_full_snapshot -- --ignored`,
-//! where it fails if the summary is missing or a number drifted.
-//! Speeds are rounded to 0.1 µm/s, periods to 0.5 s, Pe_cr to 0.01.
+//! **What runs.** The committed sweep itself (`figures::figs::fig3::build`,
+//! 304 cells, 212 of them simulated for 10 000 s in ensemble batches, on all
+//! CPUs), writing `data/fig3/` as `cargo xtask fig3` does. It shares the
+//! figures' caches under `data/cache/`: a cell is keyed by the SHA-256 of its
+//! stepping path, the early-exit criteria, the solver's *source hash*
+//! (`solver::SOLVER_REVISION`, taken at build time) and the cell scene, and
+//! the derived rows, line and robustness study by the same hash and the
+//! sweep's TOML, so a cache hit is always a result of this code. Cold it is
+//! the sweep's cost (about a minute on 2 cores); after `cargo xtask figures`
+//! or a previous test run it is a few tenths of a second, and a later
+//! `cargo xtask figures` re-uses what this test computed.
 //!
-//! The class counts changed by one cell with ensemble stepping (regular 120
-//! -> 119, irregular 35 -> 36 in the paper's range): γ 3.16e-6, Pe 9.5,
-//! `K` 4 -> 5 from the summation order alone (the same with and without
-//! early exit). It is borderline: in the previous sweep four of the eight
-//! analysis variants of the robustness study already classed it irregular,
-//! in this one three class it regular (`figures/scenes/fig3_sweep_speed.md`).
-//! The sweep takes minutes even batched, so this test stays `#[ignore]`d.
+//! **What is checked** (`tests/expected/fig3_full.toml`, one tolerance per
+//! key with its basis, `porodrop_tests::assert_numbers`):
+//! - the class counts in and beyond the paper's range with the listed
+//!   borderline cells left out, exactly (any other class change fails);
+//! - every listed borderline cell's `K` and class, within the two values it
+//!   takes under round-off (below);
+//! - Pe_cr at γ 1e-5 (overall, symmetric, antisymmetric) within the
+//!   bisection tolerance of `[stability]`;
+//! - the speeds and period the paper's claims cite, each within the spread
+//!   measured between builds that differ only in summation order.
+//!
+//! **Borderline cells** ([`BORDERLINE`]). γ 3.16e-6, Pe 9.5 has `K` on the
+//! boundary between regular (`K <= 4`) and irregular (`K >= 5`): the
+//! ensemble build of the previous stop alone gave `K` 5, main's one-cell
+//! driver and the merged build `K` 4, from operator round-off alone; the
+//! robustness study's analysis variants split on it too. The test prints its
+//! `K` and class under the committed analysis and every analysis variant of
+//! the robustness study (re-analysed from the cached series) and accepts
+//! `K` 4 or 5, and regular or irregular, for it; it is left out of the exact
+//! class counts and counted separately.
 
-use figures::figs::common::data_dir;
+use figures::figs::common::{data_dir, Ctx};
+use figures::figs::fig3::{self, analyse, frame_rows, load_cell, Analysis, Class, Config};
+use std::collections::BTreeMap;
+
+/// Cells whose `K` sits on the regular/irregular boundary: `(γ kg/s, Pe)`.
+const BORDERLINE: [(f64, f64); 1] = [(3.1622776601683795e-6, 9.5)];
+
+fn is_borderline(gamma: f64, pe: f64) -> bool {
+    BORDERLINE
+        .iter()
+        .any(|&(g, p)| (gamma - g).abs() <= 1e-9 * g && (pe - p).abs() < 1e-9)
+}
 
 fn num(v: &serde_json::Value, key: &str) -> f64 {
     v[key]
@@ -24,45 +53,167 @@ fn num(v: &serde_json::Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("summary.json has no number `{key}`"))
 }
 
-fn round_to(x: f64, step: f64) -> f64 {
-    (x / step).round() * step
+/// The robustness study's analysis variants (as in
+/// `figures/src/figs/fig3/robustness.rs`), by name.
+fn variants(base: Analysis) -> Vec<(&'static str, Analysis)> {
+    let c = base.criteria;
+    let with = |f: &dyn Fn(&mut Analysis)| {
+        let mut a = base;
+        f(&mut a);
+        a
+    };
+    vec![
+        ("committed", base),
+        (
+            "threshold_x10",
+            with(&|a| a.criteria.relative_power_threshold = 10.0 * c.relative_power_threshold),
+        ),
+        (
+            "threshold_div10",
+            with(&|a| a.criteria.relative_power_threshold = 0.1 * c.relative_power_threshold),
+        ),
+        (
+            "rest_amplitude_x10",
+            with(&|a| a.criteria.rest_amplitude_um = 10.0 * c.rest_amplitude_um),
+        ),
+        (
+            "rest_amplitude_div10",
+            with(&|a| a.criteria.rest_amplitude_um = 0.1 * c.rest_amplitude_um),
+        ),
+        (
+            "resolution_bins_1",
+            with(&|a| a.criteria.resolution_bins = 1.0),
+        ),
+        (
+            "resolution_bins_4",
+            with(&|a| a.criteria.resolution_bins = 4.0),
+        ),
+        (
+            "window_last_quarter",
+            with(&|a| a.transient_fraction = 0.75),
+        ),
+        (
+            "window_last_three_quarters",
+            with(&|a| a.transient_fraction = 0.25),
+        ),
+    ]
 }
 
 #[test]
-#[ignore = "needs data/fig3/summary.json from `cargo xtask figures` (run by .ci/run)"]
 fn fig3_full_sweep_key_numbers() {
-    let path = data_dir("fig3").join("summary.json");
-    let text = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}; run `cargo xtask fig3` first", path.display()));
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let counts = |key: &str| {
-        let c = &v[key];
-        format!(
-            "HSS {} non-moving {} regular {} irregular {} blew-up {}",
-            c["HSS"], c["non-moving"], c["regular"], c["irregular"], c["blew-up"]
-        )
-    };
-    let out = format!(
-        "pe_cr_gamma_1e-5: {:.2}\n\
-         pe_cr_symmetric_gamma_1e-5: {:.2}\n\
-         class_counts_paper_range: {}\n\
-         class_counts_beyond_paper: {}\n\
-         pe6.5_mean_speed_between_1e-5_and_5e-4_um_s: {:.2}\n\
-         max_speed_pe8.5_um_s: {:.2}\n\
-         max_speed_pe12.5_um_s: {:.2}\n\
-         gamma_1e-5_first_unstable_period_s: {:.1}\n\
-         irregular_cells_gamma_gt_5e-5: {}\n\
-         hss_always_stable_gamma_1e-2: {}\n",
-        num(&v, "pe_cr_gamma_1e-5"),
-        num(&v, "pe_cr_symmetric_gamma_1e-5"),
-        counts("class_counts_paper_range"),
-        counts("class_counts_beyond_paper"),
-        round_to(num(&v, "pe6.5_mean_speed_between_1e-5_and_5e-4_um_s"), 0.1),
-        round_to(num(&v, "max_speed_pe8.5_um_s"), 0.1),
-        round_to(num(&v, "max_speed_pe12.5_um_s"), 0.1),
-        round_to(num(&v, "gamma_1e-5_first_unstable_period_s"), 0.5),
-        v["irregular_cells_gamma_gt_5e-5"],
-        v["hss_always_stable_gamma_1e-2"],
+    let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let out = fig3::build(&Ctx::new(false, jobs, false)).expect("the Fig. 3 sweep runs");
+    let simulated = out.runs.iter().filter(|r| !r.1).count();
+    eprintln!(
+        "fig3 sweep: {} simulated now, {} from the cache",
+        simulated,
+        out.runs.len() - simulated
     );
-    insta::assert_snapshot!("fig3_full_sweep", out);
+
+    let dir = data_dir("fig3");
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("summary.json parses");
+    let (df, _) = figures::io::read_parquet(&dir.join("phase_diagram.parquet")).expect("rows");
+    let rows = frame_rows(&df).expect("phase_diagram.parquet has the documented schema");
+    assert_eq!(rows.len(), 304, "the committed grid has 304 cells");
+
+    let mut ours = BTreeMap::new();
+    // Class counts without the borderline cells.
+    for paper in [true, false] {
+        for k in Class::ALL {
+            let n = rows
+                .iter()
+                .filter(|r| r.class == k && r.beyond_paper != paper)
+                .filter(|r| !is_borderline(r.gamma_kg_s, r.pe))
+                .count();
+            let range = if paper { "paper_range" } else { "beyond_paper" };
+            ours.insert(format!("count_{range}_{}", k.label()), n as f64);
+        }
+    }
+    // The borderline cells: K and class, under every analysis variant.
+    let cfg = Config::load().expect("fig3 config");
+    let cache = figures::figs::common::data_root()
+        .join("cache")
+        .join("fig3");
+    for &(g, pe) in &BORDERLINE {
+        let row = rows
+            .iter()
+            .find(|r| is_borderline(r.gamma_kg_s, r.pe) && (r.gamma_kg_s - g).abs() <= 1e-9 * g)
+            .expect("borderline cell in the grid");
+        assert!(
+            row.pe == pe,
+            "borderline cell γ {g:e} Pe {pe}: found Pe {}",
+            row.pe
+        );
+        let key = format!("borderline.gamma_{g:.3e}_pe_{pe}");
+        ours.insert(
+            format!("{key}.k_modes"),
+            row.k_modes.map_or(f64::NAN, f64::from),
+        );
+        ours.insert(
+            format!("{key}.moving"),
+            f64::from(u8::from(matches!(
+                row.class,
+                Class::Regular | Class::Irregular
+            ))),
+        );
+        let run = load_cell(
+            &cache,
+            &cfg.cell_scene(row.gamma_kg_s, row.pe),
+            cfg.early_exit.as_ref(),
+        )
+        .expect("the borderline cell's series is in the cell cache");
+        for (name, a) in variants(cfg.analysis) {
+            let n = analyse(&run, cfg.base.run.t_end_s, &a).expect("analysis");
+            eprintln!(
+                "borderline γ {g:.3e} Pe {pe}: {name:<28} K {:?} class {}",
+                n.k_modes,
+                n.class.label()
+            );
+        }
+    }
+    for key in [
+        "pe_cr_gamma_1e-5",
+        "pe_cr_symmetric_gamma_1e-5",
+        "pe_cr_antisymmetric_gamma_1e-5",
+        "pe6.5_mean_speed_between_1e-5_and_5e-4_um_s",
+        "max_speed_pe8.5_um_s",
+        "max_speed_pe12.5_um_s",
+        "gamma_1e-5_first_unstable_period_s",
+        "irregular_cells_gamma_gt_5e-5",
+    ] {
+        ours.insert(key.to_string(), num(&v, key));
+    }
+    // The speed and period tolerances are those of regular cells: check the
+    // cells they come from are regular.
+    let class_at = |g: f64, pe: f64| {
+        rows.iter()
+            .find(|r| (r.gamma_kg_s - g).abs() <= 1e-9 * g && (r.pe - pe).abs() < 1e-9)
+            .map(|r| r.class)
+    };
+    for pe in [8.5, 12.5] {
+        let g = num(&v, &format!("max_speed_pe{pe}_at_gamma_kg_s"));
+        assert_eq!(
+            class_at(g, pe),
+            Some(Class::Regular),
+            "max speed at Pe {pe} (γ {g:e}): the tolerance assumes a regular cell"
+        );
+    }
+    let pe1 = num(&v, "gamma_1e-5_first_unstable_pe");
+    assert_eq!(class_at(1e-5, pe1), Some(Class::Regular), "γ 1e-5 Pe {pe1}");
+    let hss = v["hss_always_stable_gamma_1e-2"]
+        .as_bool()
+        .expect("hss_always_stable_gamma_1e-2 is a bool");
+    ours.insert(
+        "hss_always_stable_gamma_1e-2".into(),
+        f64::from(u8::from(hss)),
+    );
+    for (k, x) in &ours {
+        eprintln!("{k:<56} {x:.12e}");
+    }
+    let checked = porodrop_tests::assert_numbers("fig3_full", &ours);
+    assert!(
+        checked >= 20,
+        "only {checked} keys in tests/expected/fig3_full.toml"
+    );
 }
