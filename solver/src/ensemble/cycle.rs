@@ -4,35 +4,48 @@
 //! **Section.** The Poincaré section is `U(0) = 0` crossed downwards (a
 //! maximum of the position `X(0, t) = u(0, t)`), detected between two steps
 //! from the sign of the flux `J = U(0)` the step already computes. The
-//! crossing time and the state there are interpolated by the quadratic
-//! through the last three step states (`τ` in steps, nodes `-2, -1, 0`); its
-//! error is at most `h³ max|y'''| / (9√3)`, about `2e-8` of the amplitude
-//! for a 100 s period at `h = 0.1 s`.
+//! crossing time and the state there are interpolated by the degree-5
+//! Lagrange polynomial through the last [`NODES`] step states (`τ` in steps,
+//! nodes `-5, …, 0`, `τ ∈ [-1, 0]`). Its error is at most
+//! `max|∏(τ - x_j)| h⁶ max|y⁽⁶⁾| / 6!` with `max|∏| ≈ 16.9` on the last
+//! interval, i.e. `≈ 0.023 (hω)⁶` relative for a component of angular
+//! frequency `ω`. The quadratic of the previous version (`≈ 0.064 (hω)³`)
+//! left a floor of a few `1e-5` on the fast, strongly nonlinear orbits of
+//! Fig. 3 (period ≈ 25 s, harmonics up to ≈ 5ω at N 64, h = 0.05 s: `hω ≈
+//! 0.06`), which then never reached `tol`; degree 5 puts it near `1e-9`.
 //!
 //! **Residual.** At crossing `k`, for a lag `ℓ` (crossings per period, 1 for
 //! a single maximum per period) the residual is
-//! `r = max(|Δu|∞ / |u*|∞, |Δc|∞ / |c*|∞)` with `Δ` the difference of the
-//! section states `k` and `k - ℓ`. The orbit is certified with lag `ℓ` when
-//! `r < tol` at `confirmations · ℓ` consecutive crossings (so over
-//! `confirmations` periods), each period `t*_k - t*_{k-ℓ}` is at least
-//! `min_period_s` and the position swings by at least `min_swing_um` over
-//! it (a droplet at rest with a sign-flipping round-off `U(0)` is not a
-//! cycle). A quasi-periodic or chaotic trajectory never closes and is
-//! integrated to the end.
+//! `r_k = max(|Δu|∞ / |u*|∞, |Δc|∞ / |c*|∞)` with `Δ` the difference of the
+//! section states `k` and `k - ℓ`. A return is *closed* when `r_k < tol`,
+//! the period `t*_k - t*_{k-ℓ}` is at least `min_period_s` and the position
+//! swings by at least `min_swing_um` over it (a droplet at rest with a
+//! sign-flipping round-off `U(0)` is not a cycle).
 //!
-//! **What the certificate means.** With `μ` the leading nontrivial Floquet
-//! multiplier the distance to the orbit is about `r / (1 - μ)`; a stable
-//! orbit approached at `μ = 0.99` is then within `1e-4` (relative) when the
-//! residual has been below `1e-6` for five periods. That is far below what
-//! the classifier resolves (`relative_power_threshold` 1e-3 in power) and
-//! below the precision the mean speed is quoted to. The certificate does
-//! not measure `μ`: an orbit approached with `μ` close to 1 can pass while
-//! still drifting (a cubic section interpolant, with a lower floor than this
-//! quadratic, let such a cell stop and miss its mean speed by 1e-2; the
-//! Floquet multipliers of a shooting solve would close this gap). The
-//! equivalence with
-//! full runs is checked cell by cell (`tests/tests/fig3_early_exit.rs`,
-//! the study in `figures/scenes/fig3_sweep_speed.md`).
+//! **Certificate (contraction bound).** Near a stable orbit the section
+//! states approach its fixed point geometrically, `y_k - y* ≈ μ^{k/ℓ} e`
+//! with `μ` the leading nontrivial Floquet multiplier, so the residuals one
+//! period apart decay by `q = r_k / r_{k-ℓ} ≈ |μ|`, and the remaining
+//! distance is at most `r_k (q + q² + …) = r_k q / (1 - q)`. The orbit is
+//! certified with lag `ℓ` when every return over `confirmations` periods is
+//! closed, the largest period-to-period ratio `q̂` over them is below 1,
+//! and the distance bound `r_k q̂ / (1 - q̂)` is below `tol` too. An orbit
+//! approached slowly (`q̂` near 1) must so close further before it stops
+//! (`q̂ = 0.99` needs `r_k < 1e-8`), which is what a lower interpolation
+//! floor alone did not ensure (a cubic interpolant without this bound let
+//! one cell stop while still drifting and miss its full run's mean speed by
+//! 9e-3: `figures/scenes/fig3_sweep_speed.md`). Residuals that have reached
+//! the interpolation floor fluctuate, `q̂ ≥ 1`, and certify nothing. A
+//! quasi-periodic or chaotic trajectory never closes and is integrated to
+//! the end. The bound is an estimate (the decay is assumed geometric from
+//! the last confirmations on; a complex pair `μ` makes the ratios oscillate,
+//! which raises `q̂` and only delays the stop). Residuals below
+//! [`FLOOR_FRACTION`]` · tol` (1e-8) are at or near the interpolation floor,
+//! where ratios are noise: pairs starting there are left out of `q̂`, and a
+//! window entirely below it is bounded with the assumed [`Q_AT_FLOOR`] (0.99:
+//! distance `< 1e-8 / 0.01 = tol`). The equivalence with full
+//! runs is checked cell by cell (`tests/tests/fig3_early_exit.rs`, the
+//! study in `figures/scenes/fig3_sweep_speed.md`).
 
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -65,6 +78,9 @@ impl Default for CycleCriteria {
     }
 }
 
+/// Step states the section interpolant runs through (degree `NODES - 1`).
+pub const NODES: usize = 6;
+
 /// A certified periodic orbit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cycle {
@@ -76,6 +92,10 @@ pub struct Cycle {
     pub lag: usize,
     /// Largest residual over the confirming crossings.
     pub residual: f64,
+    /// Largest period-to-period residual ratio `q̂` over them (< 1).
+    pub contraction: f64,
+    /// The distance bound `r_k q̂ / (1 - q̂)` (relative, < `tol`).
+    pub distance_bound: f64,
 }
 
 /// The return-map detector of one trajectory.
@@ -83,13 +103,15 @@ pub struct Cycle {
 pub struct CycleDetector {
     crit: CycleCriteria,
     n: usize,
-    /// The last three step states `[u; c]` (oldest first), their times and fluxes.
+    /// The last [`NODES`] step states `[u; c]` (oldest first), their times and fluxes.
     states: VecDeque<(f64, Vec<f64>, f64)>,
     /// Section crossings: time, state, swing `(min, max)` of `u(0)` since the previous one.
     crossings: VecDeque<(f64, Vec<f64>, (f64, f64))>,
     swing: (f64, f64),
     /// Per lag: consecutive closed returns and the largest residual among them.
     streak: Vec<(usize, f64)>,
+    /// Per lag: the residuals of the last `(confirmations + 1) · lag` crossings (oldest first).
+    history: Vec<VecDeque<f64>>,
     /// Set once certified.
     pub cycle: Option<Cycle>,
 }
@@ -100,10 +122,11 @@ impl CycleDetector {
         CycleDetector {
             crit,
             n,
-            states: VecDeque::with_capacity(3),
+            states: VecDeque::with_capacity(NODES),
             crossings: VecDeque::with_capacity(crit.max_lag + 1),
             swing: (f64::INFINITY, f64::NEG_INFINITY),
             streak: vec![(0, 0.0); crit.max_lag + 1],
+            history: vec![VecDeque::new(); crit.max_lag + 1],
             cycle: None,
         }
     }
@@ -114,7 +137,7 @@ impl CycleDetector {
         if self.cycle.is_some() {
             return self.cycle;
         }
-        let mut y = if self.states.len() == 3 {
+        let mut y = if self.states.len() == NODES {
             self.states.pop_front().map(|s| s.1).unwrap_or_default()
         } else {
             Vec::with_capacity(2 * self.n)
@@ -125,10 +148,10 @@ impl CycleDetector {
         self.swing.0 = self.swing.0.min(u[0]);
         self.swing.1 = self.swing.1.max(u[0]);
         self.states.push_back((t_s, y, flux));
-        if self.states.len() < 3 {
+        if self.states.len() < NODES {
             return None;
         }
-        let (jm1, j0) = (self.states[1].2, self.states[2].2);
+        let (jm1, j0) = (self.states[NODES - 2].2, self.states[NODES - 1].2);
         if !(jm1 > 0.0 && j0 <= 0.0) {
             return None;
         }
@@ -144,32 +167,31 @@ impl CycleDetector {
 
     /// The section crossing between the last two states (module docs).
     fn interpolate(&self) -> (f64, Vec<f64>) {
-        let (jm2, jm1, j0) = (self.states[0].2, self.states[1].2, self.states[2].2);
-        let (t0, h) = (self.states[2].0, self.states[2].0 - self.states[1].0);
-        let d1 = j0 - jm1;
-        let d2 = 0.5 * ((j0 - jm1) - (jm1 - jm2));
-        let p = |x: f64| j0 + d1 * x + d2 * x * (x + 1.0);
-        let dp = |x: f64| d1 + d2 * (2.0 * x + 1.0);
-        let mut tau = if d1 != 0.0 { -j0 / d1 } else { 0.0 };
-        for _ in 0..4 {
-            let g = dp(tau);
+        let j: Vec<f64> = self.states.iter().map(|s| s.2).collect();
+        let (t0, h) = (
+            self.states[NODES - 1].0,
+            self.states[NODES - 1].0 - self.states[NODES - 2].0,
+        );
+        // Start from the secant of the last interval, then Newton on the
+        // interpolant of J, kept in [-1, 0] (J(-1) > 0 >= J(0)).
+        let (jm1, j0) = (j[NODES - 2], j[NODES - 1]);
+        let mut tau = if jm1 != j0 { -j0 / (j0 - jm1) } else { 0.0 };
+        for _ in 0..8 {
+            let (w, dw) = lagrange(tau);
+            let p: f64 = w.iter().zip(&j).map(|(a, b)| a * b).sum();
+            let g: f64 = dw.iter().zip(&j).map(|(a, b)| a * b).sum();
             if g == 0.0 {
                 break;
             }
-            tau = (tau - p(tau) / g).clamp(-1.0, 0.0);
+            tau = (tau - p / g).clamp(-1.0, 0.0);
         }
-        let (l2, l1, l0) = (
-            0.5 * tau * (tau + 1.0),
-            -tau * (tau + 2.0),
-            0.5 * (tau + 1.0) * (tau + 2.0),
-        );
-        let (a, b, c) = (&self.states[0].1, &self.states[1].1, &self.states[2].1);
-        let y = a
-            .iter()
-            .zip(b)
-            .zip(c)
-            .map(|((&x2, &x1), &x0)| l2 * x2 + l1 * x1 + l0 * x0)
-            .collect();
+        let (w, _) = lagrange(tau);
+        let mut y = vec![0.0; self.states[0].1.len()];
+        for (wi, st) in w.iter().zip(&self.states) {
+            for (yv, &x) in y.iter_mut().zip(&st.1) {
+                *yv += wi * x;
+            }
+        }
         (t0 + tau * h, y)
     }
 
@@ -214,21 +236,146 @@ impl CycleDetector {
             } else {
                 (0, 0.0)
             };
+            let hist = &mut self.history[lag];
+            hist.push_back(r);
+            if hist.len() > (self.crit.confirmations + 1) * lag {
+                hist.pop_front();
+            }
         }
         for lag in 1..=self.crit.max_lag {
             let (count, worst) = self.streak[lag];
-            if count >= self.crit.confirmations * lag {
+            let need = self.crit.confirmations * lag;
+            if count < need || self.history[lag].len() < need + lag {
+                continue;
+            }
+            let floor = FLOOR_FRACTION * self.crit.tol;
+            let Some((q, bound)) = contraction_bound(&self.history[lag], lag, floor) else {
+                continue;
+            };
+            if bound < self.crit.tol {
                 let c = Cycle {
                     t_s: *tk,
                     period_s: tk - self.crossings[k - lag].0,
                     lag,
                     residual: worst,
+                    contraction: q,
+                    distance_bound: bound,
                 };
                 self.cycle = Some(c);
                 return self.cycle;
             }
         }
         None
+    }
+}
+
+/// Weights and their derivatives of the Lagrange interpolant through the
+/// nodes `-(NODES - 1), …, 0` at `tau`.
+fn lagrange(tau: f64) -> ([f64; NODES], [f64; NODES]) {
+    let x = |i: usize| i as f64 - (NODES - 1) as f64;
+    let mut w = [0.0; NODES];
+    let mut dw = [0.0; NODES];
+    for i in 0..NODES {
+        let mut den = 1.0;
+        let mut num = 1.0;
+        for m in 0..NODES {
+            if m != i {
+                den *= x(i) - x(m);
+                num *= tau - x(m);
+            }
+        }
+        // d/dtau of prod_{m != i} (tau - x_m), without dividing by a factor.
+        let mut d = 0.0;
+        for l in 0..NODES {
+            if l == i {
+                continue;
+            }
+            let mut p = 1.0;
+            for m in 0..NODES {
+                if m != i && m != l {
+                    p *= tau - x(m);
+                }
+            }
+            d += p;
+        }
+        w[i] = num / den;
+        dw[i] = d / den;
+    }
+    (w, dw)
+}
+
+/// Residuals below `FLOOR_FRACTION · tol` are taken as at the floor of the
+/// section interpolant (module docs): their ratios are noise, not decay.
+pub const FLOOR_FRACTION: f64 = 1e-2;
+
+/// The multiplier assumed when every residual of the window is at the
+/// floor (no decay to measure): `r / (1 - Q_AT_FLOOR) < tol` then holds for
+/// any `r` below the floor, i.e. the bound is that of an orbit approached
+/// at `|μ| <= 0.99`.
+pub const Q_AT_FLOOR: f64 = 0.99;
+
+/// The largest period-to-period ratio `q̂ = r_j / r_{j-lag}` over the
+/// residuals of `history` whose earlier residual is above `floor`, and the
+/// distance bound `r_last q̂ / (1 - q̂)`; [`Q_AT_FLOOR`] when no ratio is above
+/// the floor; `None` when the residuals do not decay (`q̂ >= 1`, module docs).
+fn contraction_bound(history: &VecDeque<f64>, lag: usize, floor: f64) -> Option<(f64, f64)> {
+    let mut q: Option<f64> = None;
+    for j in lag..history.len() {
+        let (now, before) = (history[j], history[j - lag]);
+        if before >= floor {
+            let ratio = now / before;
+            q = Some(q.map_or(ratio, |m| m.max(ratio)));
+        }
+    }
+    let q = q.unwrap_or(Q_AT_FLOOR);
+    let last = *history.back()?;
+    (q < 1.0).then(|| (q, last * q / (1.0 - q)))
+}
+
+/// Extend samples `t` (every `sample_s`) and `series` periodically with
+/// period `period_s` until `t_end_s` from a finer record: `src` holds the
+/// same quantities at `src_t0 + i src_h` (the step-level values, `src_h` =
+/// the step), and a new sample at `t` takes the value at `t - m P` inside the
+/// record's last period by 4-point Lagrange interpolation of the record
+/// (error at most `3 src_h⁴ max|x⁗| / 128`, i.e. `(sample_s / src_h)⁴`
+/// smaller than [`extend_periodic`] on the samples). Needs at least
+/// `P + 3 src_h` of record.
+#[allow(clippy::too_many_arguments)]
+pub fn extend_periodic_from(
+    t: &mut Vec<f64>,
+    series: &mut [&mut Vec<f64>],
+    src_t0: f64,
+    src_h: f64,
+    src: &[&[f64]],
+    period_s: f64,
+    t_end_s: f64,
+    sample_s: f64,
+) {
+    let Some(&t_first) = t.first() else { return };
+    let len = src.first().map_or(0, |v| v.len());
+    if len < 4 {
+        return;
+    }
+    let t_last = src_t0 + (len - 1) as f64 * src_h;
+    let total = ((t_end_s - t_first) / sample_s).round() as usize + 1;
+    for k in t.len()..total {
+        let tk = t_first + k as f64 * sample_s;
+        let m = ((tk - t_last) / period_s).ceil();
+        let tau = tk - m * period_s;
+        let s = (tau - src_t0) / src_h;
+        let i1 = (s.floor() as isize).clamp(1, len as isize - 3) as usize;
+        let i0 = i1 - 1;
+        let x = s - i1 as f64;
+        let w = [
+            -x * (x - 1.0) * (x - 2.0) / 6.0,
+            (x + 1.0) * (x - 1.0) * (x - 2.0) / 2.0,
+            -(x + 1.0) * x * (x - 2.0) / 2.0,
+            (x + 1.0) * x * (x - 1.0) / 6.0,
+        ];
+        for (v, r) in series.iter_mut().zip(src) {
+            v.push((0..4).map(|j| w[j] * r[i0 + j]).sum());
+        }
+        t.push(tk);
     }
 }
 
@@ -308,6 +455,69 @@ mod tests {
         assert!((cy.period_s - p).abs() < 1e-5, "{cy:?}");
     }
 
+    /// A slowly relaxing orbit (period-to-period multiplier q = 0.99): the
+    /// residual drops below `tol` once the distance is below `tol / (1 - q)`
+    /// = 100 tol, so a residual test alone would stop 100× too far from the
+    /// orbit; the contraction bound waits until the true distance is below
+    /// `tol` (relative to |u| ~ 10 here). Against the residual-only rule the
+    /// distance at certification would be ≈ 1e-4: this test fails then.
+    #[test]
+    fn slow_approach_waits_for_the_distance_bound() {
+        let (p, h) = (97.3, 0.1);
+        let q: f64 = 0.99;
+        let lambda = -q.ln() / p;
+        let w = 2.0 * PI / p;
+        let crit = CycleCriteria::default();
+        let mut d = CycleDetector::new(crit, 2);
+        let mut found = None;
+        for k in 0..3_000_000 {
+            let t = k as f64 * h;
+            let tr = 5.0 * (-lambda * t).exp();
+            let u = [10.0 * (w * t).sin() + tr, 3.0 * (w * t).cos()];
+            let c = [1.0 + 0.1 * (w * t).cos(), 1.0 - 0.1 * (w * t).sin()];
+            let flux = 10.0 * w * (w * t).cos() - lambda * tr;
+            if let Some(cy) = d.push(t, &u, &c, flux) {
+                found = Some((cy, tr));
+                break;
+            }
+        }
+        let (cy, tr) = found.expect("certified");
+        // The section state's distance to the orbit, relative to |u*| ≈ 10.
+        let dist = tr / 10.0;
+        assert!(dist < crit.tol, "{cy:?}: distance {dist:e}");
+        assert!((cy.contraction - q).abs() < 1e-3, "{cy:?}");
+        assert!(
+            cy.distance_bound < crit.tol && cy.distance_bound >= 0.5 * dist,
+            "{cy:?} {dist:e}"
+        );
+    }
+
+    /// The degree-5 section interpolant on a fast orbit with harmonics (the
+    /// Fig. 3 cells at Pe ≥ 11: P ≈ 25 s, h = 0.05 s): a periodic signal is
+    /// certified, with the period to the interpolant's error.
+    #[test]
+    fn fast_orbit_with_harmonics_is_certified() {
+        let (p, h) = (25.3, 0.05);
+        let w = 2.0 * PI / p;
+        let f =
+            |t: f64| 10.0 * (w * t).sin() + 2.0 * (3.0 * w * t).sin() + 0.5 * (5.0 * w * t).cos();
+        let df = |t: f64| {
+            10.0 * w * (w * t).cos() + 6.0 * w * (3.0 * w * t).cos() - 2.5 * w * (5.0 * w * t).sin()
+        };
+        let mut d = CycleDetector::new(CycleCriteria::default(), 1);
+        let mut found = None;
+        for k in 0..100_000 {
+            let t = k as f64 * h;
+            if let Some(cy) = d.push(t, &[f(t)], &[1.0 + 0.01 * f(t)], df(t)) {
+                found = Some(cy);
+                break;
+            }
+        }
+        let cy = found.expect("a periodic signal is certified");
+        assert!((cy.period_s - p).abs() < 1e-6, "{cy:?}");
+        assert!(cy.t_s < 20.0 * p, "{cy:?}");
+    }
+
     #[test]
     fn rest_and_quasi_periodic_motion_are_not_cycles() {
         let crit = CycleCriteria::default();
@@ -327,6 +537,35 @@ mod tests {
             let flux = 10.0 * w1 * (w1 * t).cos() + 4.0 * w2 * (w2 * t).cos();
             assert!(d.push(t, &[u], &[1.0 + 0.01 * u], flux).is_none());
         }
+    }
+
+    /// The extension from a step-level record: the 25 s orbit with harmonics
+    /// of the Fig. 3 cells at Pe ≥ 11, record at h = 0.05 s, samples every
+    /// 0.5 s: the error is that of 4-point Lagrange at h = 0.05, not at 0.5.
+    #[test]
+    fn periodic_extension_from_a_step_record() {
+        let p = 25.3;
+        let w = 2.0 * PI / p;
+        let f =
+            |t: f64| 10.0 * (w * t).sin() + 2.0 * (3.0 * w * t).sin() + 0.5 * (5.0 * w * t).cos();
+        let (h, sample) = (0.05, 0.5);
+        let mut t: Vec<f64> = (0..=200).map(|k| k as f64 * sample).collect();
+        let mut x: Vec<f64> = t.iter().map(|&s| f(s)).collect();
+        // The record: the last 60 s before t = 100 s.
+        let src: Vec<f64> = (0..=1200).map(|i| f(40.0 + i as f64 * h)).collect();
+        extend_periodic_from(&mut t, &mut [&mut x], 40.0, h, &[&src], p, 1000.0, sample);
+        assert_eq!(t.len(), 2001);
+        // 3/128 h⁴ max|f⁗|.
+        let d4 = 10.0 * w.powi(4) + 2.0 * (3.0 * w).powi(4) + 0.5 * (5.0 * w).powi(4);
+        let bound = 3.0 / 128.0 * h.powi(4) * d4;
+        let err = t
+            .iter()
+            .zip(&x)
+            .map(|(&s, &v)| (v - f(s)).abs())
+            .fold(0.0, f64::max);
+        assert!(err <= bound, "{err:e} > {bound:e}");
+        // The same from the 0.5 s samples is (0.5 / 0.05)⁴ = 1e4 times worse in bound.
+        assert!(bound < 1e-5 * 10.0, "{bound:e}");
     }
 
     #[test]

@@ -18,13 +18,14 @@
 //! batches by `(γ, resolution band)`), never from a shard or a cache state.
 
 use super::block::{BlockModel, ColumnFailure};
-use super::cycle::{extend_periodic, Cycle, CycleCriteria, CycleDetector};
+use super::cycle::{extend_periodic_from, Cycle, CycleCriteria, CycleDetector};
 use super::stepper::{block_of, BlockStepper};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::scene::Scene;
 use crate::scheme::{imex_tableau, info, Family};
 use faer::Mat;
+use std::collections::VecDeque;
 
 /// What one column of a batch recorded.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,7 +39,8 @@ pub struct BatchSeries {
     /// Steps integrated.
     pub steps: u64,
     /// The certified orbit, when the column stopped early: the samples after
-    /// `integrated_to_s` are its periodic extension ([`extend_periodic`]).
+    /// `integrated_to_s` are its periodic extension ([`extend_periodic_from`]
+    /// of the step-level record of the last [`RECORD_S`]).
     pub cycle: Option<Cycle>,
     /// Time the column was integrated to (s): `t_end` unless it stopped early.
     pub integrated_to_s: f64,
@@ -125,6 +127,10 @@ pub fn run_batch(
         })
         .collect();
     let mut out: Vec<Option<Result<BatchSeries>>> = (0..b).map(|_| None).collect();
+    // Step-level X(0), U(0) of the last RECORD_S (early exit only): the
+    // source of the periodic extension.
+    let rec_len = (RECORD_S / dt).ceil() as usize;
+    let mut record: Vec<VecDeque<(f64, f64)>> = (0..b).map(|_| VecDeque::new()).collect();
     let t0 = init.t_s;
     'outer: for k in 0..samples {
         for j in 0..per_sample {
@@ -151,15 +157,25 @@ pub fn run_batch(
                     continue;
                 }
                 if let Some(d) = detectors[col].as_mut() {
+                    let rec = &mut record[col];
+                    rec.push_back((prev_u[(0, pos)], flux));
+                    if rec.len() > rec_len {
+                        rec.pop_front();
+                    }
                     let cy = d.push(t, prev_u.col_as_slice(pos), prev_c.col_as_slice(pos), flux);
                     if let Some(cy) = cy {
                         let mut s = std::mem::replace(s, empty());
                         s.cycle = Some(cy);
                         s.integrated_to_s = t + dt;
                         let mut tt = std::mem::take(&mut s.t_s);
-                        extend_periodic(
+                        let (xs, vs): (Vec<f64>, Vec<f64>) = rec.iter().copied().unzip();
+                        let src_t0 = t - (xs.len() - 1) as f64 * dt;
+                        extend_periodic_from(
                             &mut tt,
                             &mut [&mut s.position_um, &mut s.boundary_velocity_um_s],
+                            src_t0,
+                            dt,
+                            &[&xs, &vs],
                             cy.period_s,
                             run.t_end_s,
                             run.sample_s,
@@ -214,6 +230,10 @@ pub fn run_batch(
         .map(|o| o.expect("every column finished"))
         .collect())
 }
+
+/// Span of the step-level record kept for the periodic extension (s): at
+/// least one certified period (`max_lag` crossings) plus the stencil.
+pub const RECORD_S: f64 = 1000.0;
 
 fn empty() -> BatchSeries {
     BatchSeries {
