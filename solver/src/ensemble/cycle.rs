@@ -392,31 +392,10 @@ pub fn extend_periodic(
     t_end_s: f64,
     sample_s: f64,
 ) {
-    let Some(&t_last) = t.last() else { return };
-    let t0 = t[0];
-    let recorded = t.len();
-    let total = ((t_end_s - t0) / sample_s).round() as usize + 1;
-    for k in recorded..total {
-        let tk = t0 + k as f64 * sample_s;
-        let m = ((tk - t_last) / period_s).ceil();
-        let tau = tk - m * period_s;
-        // Fractional sample index of tau, and a 4-point stencil inside the record.
-        let s = (tau - t0) / sample_s;
-        let i1 = (s.floor() as isize).clamp(1, recorded as isize - 3) as usize;
-        let i0 = i1 - 1;
-        let x = s - i1 as f64; // position relative to node i1, nodes at -1, 0, 1, 2
-        let w = [
-            -x * (x - 1.0) * (x - 2.0) / 6.0,
-            (x + 1.0) * (x - 1.0) * (x - 2.0) / 2.0,
-            -(x + 1.0) * x * (x - 2.0) / 2.0,
-            (x + 1.0) * x * (x - 1.0) / 6.0,
-        ];
-        for v in series.iter_mut() {
-            let val = (0..4).map(|j| w[j] * v[i0 + j]).sum();
-            v.push(val);
-        }
-        t.push(tk);
-    }
+    let Some(&t0) = t.first() else { return };
+    let src: Vec<Vec<f64>> = series.iter().map(|v| v.to_vec()).collect();
+    let src: Vec<&[f64]> = src.iter().map(Vec::as_slice).collect();
+    extend_periodic_from(t, series, t0, sample_s, &src, period_s, t_end_s, sample_s);
 }
 
 #[cfg(test)]
