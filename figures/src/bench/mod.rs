@@ -43,6 +43,7 @@
 //! [`extra_sections`].
 
 mod fig1_target;
+mod orbit;
 mod output;
 mod run;
 mod setting;
@@ -73,10 +74,13 @@ fn extra_sections(
         return Ok(Vec::new());
     }
     log("sweep section (ensemble stepping)".into());
-    Ok(vec![(
-        "sweep".into(),
-        crate::sweep_bench::run(false, data_dir, fig_dir)?,
-    )])
+    Ok(vec![
+        (
+            "sweep".into(),
+            crate::sweep_bench::run(false, data_dir, fig_dir)?,
+        ),
+        ("orbit".into(), orbit::run(log)?),
+    ])
 }
 
 /// Entry point of `porodrop bench`: the full study, or (`quick`) the CI

@@ -12,13 +12,22 @@
 //! the trivial solution `y = 0` is excluded by the arclength equation.
 //! `∂Φ/∂Pe` is a forward difference of the period map (relative step 1e-7:
 //! error ≈ 1e-7 relative, enough for Newton; it does not move the solution).
-//! Later tangents are secants. `Δs` grows by `growth` after a corrector that
-//! converged in ≤ 3 iterations (`growth`, default 1.5) and halves after a
-//! failure.
+//! Later tangents are secants. The corrector is a chord iteration: it
+//! reuses the previous point's Jacobian (its closing monodromy and
+//! `∂Φ/∂Pe`, with the new border rows) and forms a fresh one (one tangent
+//! map plus one map at `Pe + δ`) only when a step fails to contract the
+//! residual tenfold; so a point costs one tangent map (its monodromy, for
+//! the multipliers) plus a few plain maps. The antisymmetric branch closes
+//! the reflected half-period map ([`super::Branch::map_kind`]). `Δs` grows
+//! by `growth` (default 1.5) after an easy corrector (the reused Jacobian
+//! sufficed within 6 iterations, or a fresh one within 3) and halves after
+//! a failure.
 
 use super::floquet::Multiplier;
 use super::period_map::FlowMap;
-use super::shooting::{evaluate, norm, shoot, ShootingOptions, Shot};
+use super::shooting::{
+    close, evaluate, norm, shoot_with, steps_for, Converged, MapKind, ShootingOptions, Shot,
+};
 use super::symmetry::Basis;
 use super::{Branch, Orbit};
 use crate::error::{Error, Result};
@@ -43,7 +52,7 @@ pub struct ContinuationOptions {
     pub ds_min: f64,
     /// Most points.
     pub max_points: usize,
-    /// Factor `Δs` grows by after a corrector that converged in ≤ 3 iterations.
+    /// Factor `Δs` grows by after an easy corrector (module docs).
     pub growth: f64,
 }
 
@@ -153,6 +162,15 @@ struct Corrected {
     tau: f64,
     pe: f64,
     shot: Shot,
+    /// The Jacobian parts at the converged point, for the next corrector.
+    jac: Jac,
+}
+
+/// The parts of the bordered Jacobian that a neighbouring point can reuse
+/// (chord): `Bᵀ (DP) B` of the map closed and `Q_Wᵀ ∂P/∂Pe`.
+struct Jac {
+    mb: Dense,
+    dp: Vec<f64>,
 }
 
 /// The pseudo-arclength corrector from the predictor `(y, tau, pe)`.
@@ -167,16 +185,19 @@ fn correct(
     ds: f64,
     mut z: (Vec<f64>, f64, f64),
     opts: &ShootingOptions,
+    kind: MapKind,
+    reuse: Option<&Jac>,
 ) -> Result<Corrected> {
     let m = basis.w_dim();
     let n = basis.n;
     let mut xc = vec![0.0; 2 * n];
     xc[n..].iter_mut().for_each(|v| *v = base.c0);
-    let steps = {
-        let s = (z.1 * t_h / opts.dt_s).ceil() as usize;
-        s + s % 2
-    };
+    let steps = steps_for(z.1 * t_h, opts.dt_s);
     let mut lu: Option<Lu> = None;
+    let mut jac = reuse.map(|j| Jac {
+        mb: j.mb.clone(),
+        dp: j.dp.clone(),
+    });
     let mut prev_res = f64::INFINITY;
     let mut tangent_maps = 0;
     for it in 0..opts.max_iterations {
@@ -190,8 +211,9 @@ fn correct(
             .map(|(a, b)| a + b)
             .collect();
         let period = tau * t_h;
-        let want = lu.is_none() || prev_res < 1e3 * opts.tol;
-        let ev = evaluate(&mut map, basis, &x, period, steps, want)?;
+        // Chord: a fresh tangent only without a Jacobian to reuse.
+        let want = jac.is_none();
+        let ev = evaluate(&mut map, basis, &x, period, steps, want, kind)?;
         if ev.mb.is_some() {
             tangent_maps += 1;
         }
@@ -213,41 +235,38 @@ fn correct(
             - ds;
         let res = norm(&r) / norm(y).max(f64::MIN_POSITIVE);
         if res <= opts.tol && ph.abs() < 1e-8 && ar.abs() < 1e-8 {
-            let mb = match ev.mb {
-                Some(mb) => mb,
-                None => {
-                    tangent_maps += 1;
-                    evaluate(&mut map, basis, &x, period, steps, true)?
-                        .mb
-                        .unwrap()
-                }
+            let c = Converged {
+                x,
+                period,
+                steps,
+                residual: res,
+                iterations: it,
+                tangent_maps,
+                kind,
             };
+            let shot = close(&mut map, basis, c, ev)?;
+            let mb = shot
+                .half_monodromy
+                .clone()
+                .unwrap_or_else(|| shot.monodromy.clone());
+            let dp = jac.map(|j| j.dp).unwrap_or_default();
             return Ok(Corrected {
                 y: z.0.clone(),
                 tau,
                 pe,
-                shot: Shot {
-                    x0: x,
-                    period_s: period,
-                    steps,
-                    residual: res,
-                    iterations: it,
-                    tangent_maps,
-                    monodromy: mb,
-                    position_um: ev.position,
-                    c_left: ev.c_left,
-                    x_half: ev.half,
-                },
+                shot,
+                jac: Jac { mb, dp },
             });
         }
+        // A chord step that did not contract enough: a fresh Jacobian here.
         if ev.mb.is_none() && res > 0.1 * prev_res {
             prev_res = f64::INFINITY;
             lu = None;
+            jac = None;
             continue;
         }
         prev_res = res;
-        if let Some(mb) = &ev.mb {
-            let f_end = basis.w_coords(&map.rhs(&ev.end)?);
+        if let Some(mb) = ev.mb.clone() {
             // ∂Φ/∂Pe by a forward difference.
             let dpe = 1e-7 * pe.abs().max(1.0);
             let model2 = Model::new(Params {
@@ -255,22 +274,32 @@ fn correct(
                 ..base.clone()
             })?;
             let mut map2 = FlowMap::new(&model2, ars443())?;
-            let ev2 = evaluate(&mut map2, basis, &x, period, steps, false)?;
+            let ev2 = evaluate(&mut map2, basis, &x, period, steps, false, kind)?;
             let dp: Vec<f64> = ev2
                 .end
                 .iter()
                 .zip(&ev.end)
                 .map(|(a, b)| (a - b) / dpe)
                 .collect();
-            let dp = basis.w_coords(&dp);
+            jac = Some(Jac {
+                mb,
+                dp: basis.w_coords(&dp),
+            });
+            lu = None;
+        }
+        if lu.is_none() {
+            let Some(j) = jac.as_ref() else {
+                return Err(Error::Invalid("corrector: no Jacobian".into()));
+            };
+            let f_end = basis.w_coords(&map.rhs(&ev.end)?);
             let k = m + 2;
             let mut a = Dense::zeros(k, k);
             for i in 0..m {
-                for j in 0..m {
-                    a[(i, j)] = mb[(i, j)] - if i == j { 1.0 } else { 0.0 };
+                for jj in 0..m {
+                    a[(i, jj)] = j.mb[(i, jj)] - if i == jj { 1.0 } else { 0.0 };
                 }
-                a[(i, m)] = f_end[i] * t_h;
-                a[(i, m + 1)] = dp[i];
+                a[(i, m)] = f_end[i] * t_h * kind.fraction();
+                a[(i, m + 1)] = j.dp[i];
                 a[(m, i)] = n_phase[i];
                 a[(m + 1, i)] = tangent.0[i];
             }
@@ -346,6 +375,8 @@ pub fn continue_branch(
     let mut ds = opts.ds0;
     let mut points: Vec<BranchPoint> = Vec::new();
     let mut crossings = Vec::new();
+    // The last point's Jacobian, reused by the next corrector (chord).
+    let mut last_jac: Option<Jac> = None;
     let mut stop = format!("{} points", opts.max_points);
     while points.len() < opts.max_points {
         let z: (Vec<f64>, f64, f64) = (
@@ -367,6 +398,8 @@ pub fn continue_branch(
             ds,
             z,
             &opts.shooting,
+            branch.map_kind(),
+            last_jac.as_ref(),
         );
         let c = match res {
             Ok(c) => c,
@@ -384,6 +417,9 @@ pub fn continue_branch(
             ..base.clone()
         })?;
         let iters = c.shot.iterations;
+        // Jacobians formed in this corrector besides the closing monodromy.
+        let refreshed = c.shot.tangent_maps.saturating_sub(1);
+        last_jac = Some(c.jac);
         let orbit = Orbit::from_shot(&model, &basis, branch, c.shot, "ars443")?;
         // Secant tangent.
         let mut t: (Vec<f64>, f64, f64) = (
@@ -449,7 +485,9 @@ pub fn continue_branch(
             stop = format!("Pe = {:.4} left [{pe_min}, {pe_max}]", c.pe);
             break;
         }
-        if iters <= 3 {
+        // Easy corrector: the reused Jacobian sufficed (chord, linear
+        // convergence) within 6 iterations, or a fresh one within 3.
+        if (refreshed == 0 && iters <= 6) || iters <= 3 {
             ds = (ds * opts.growth).min(opts.ds_max);
         }
     }
@@ -513,7 +551,7 @@ fn locate(
         let model = Model::new(Params { pe, ..base.clone() })?;
         let (x, t) = interp(pe);
         let mut map = FlowMap::new(&model, ars443())?;
-        let shot = shoot(&mut map, basis, &x, t, opts)?;
+        let shot = shoot_with(&mut map, basis, &x, t, opts, branch.map_kind())?;
         let o = Orbit::from_shot(&model, basis, branch, shot, "ars443")?;
         let gv = g(&o);
         (p0, g0) = (p1, g1);

@@ -12,6 +12,13 @@
 //! spectrum of its own diagonal block. For an orbit that is not symmetric
 //! the whole `W` block is used and each multiplier is labelled by the
 //! larger share of its eigenvector (the share is reported).
+//!
+//! For an antisymmetric orbit shot on the half-period map `P = R Φ_{T/2}`
+//! ([`analyse_half_period`]) the eigenvalues `ν` of `M_h = Bᵀ R DΦ_{T/2} B`
+//! give the multipliers `μ = ν²` (`M = M_h²`, same eigenvectors, so the class
+//! shares carry over); the phase multiplier is the `ν` nearest `+1`
+//! (`M_h F(x_0) = F(x_0)`), and the neutral entries of `M_h` are `±1` (the
+//! shift is odd under `R`), squared to the trivial multipliers.
 
 use crate::error::{Error, Result};
 use crate::linalg::Dense;
@@ -139,6 +146,36 @@ pub fn analyse(
     period_s: f64,
     decouple: bool,
 ) -> Result<Floquet> {
+    analyse_power(mb, n_sym, n_anti, period_s, decouple, false)
+}
+
+/// The multipliers `μ = ν²` of an orbit from its half-period monodromy
+/// `mh = Bᵀ R DΦ_{T/2} B` (`2N × 2N`, module docs); the classes are not
+/// treated as decoupled (an antisymmetric orbit is not reflection-symmetric).
+pub fn analyse_half_period(
+    mh: &Dense,
+    n_sym: usize,
+    n_anti: usize,
+    period_s: f64,
+) -> Result<Floquet> {
+    analyse_power(mh, n_sym, n_anti, period_s, false, true)
+}
+
+/// `(re, im)` of `ν²`.
+fn sq(re: f64, im: f64) -> (f64, f64) {
+    (re * re - im * im, 2.0 * re * im)
+}
+
+fn analyse_power(
+    mb: &Dense,
+    n_sym: usize,
+    n_anti: usize,
+    period_s: f64,
+    decouple: bool,
+    squared: bool,
+) -> Result<Floquet> {
+    // Eigenvalue of `mb` to multiplier.
+    let lift = |re: f64, im: f64| if squared { sq(re, im) } else { (re, im) };
     let m = n_sym + n_anti;
     let mw = sub(mb, 0, m, 0, m);
     let coupling = (frob(&sub(mb, 0, n_sym, n_sym, m)).powi(2)
@@ -146,17 +183,22 @@ pub fn analyse(
     .sqrt()
         / frob(&mw).max(f64::MIN_POSITIVE);
     let mut mults: Vec<Multiplier> = Vec::new();
+    let mut phase_nu: Vec<f64> = Vec::new();
     if decouple {
         for (r0, r1, class) in [
             (0, n_sym, Symmetry::Symmetric),
             (n_sym, m, Symmetry::Antisymmetric),
         ] {
             for (re, im, _) in eig_with_share(&sub(mb, r0, r1, r0, r1), 0)? {
+                let (re, im) = lift(re, im);
                 mults.push(multiplier(re, im, period_s, class, 1.0));
             }
         }
     } else {
         for (re, im, share) in eig_with_share(&mw, n_sym)? {
+            // The phase multiplier is picked before squaring: `ν = +1`.
+            phase_nu.push((re - 1.0).hypot(im));
+            let (re, im) = lift(re, im);
             let (class, purity) = if share >= 0.5 {
                 (Symmetry::Symmetric, share)
             } else {
@@ -167,16 +209,20 @@ pub fn analyse(
     }
     // The phase multiplier: the eigenvalue nearest 1 (in the symmetric class
     // when the classes are decoupled: the orbit's tangent is symmetric).
-    let phase = mults
-        .iter()
-        .enumerate()
-        .filter(|(_, mu)| !decouple || mu.class == Symmetry::Symmetric)
-        .min_by(|a, b| {
-            let da = (a.1.re - 1.0).hypot(a.1.im);
-            let db = (b.1.re - 1.0).hypot(b.1.im);
-            da.total_cmp(&db)
-        })
-        .map(|(k, _)| k);
+    let phase = if squared {
+        (0..phase_nu.len()).min_by(|&a, &b| phase_nu[a].total_cmp(&phase_nu[b]))
+    } else {
+        mults
+            .iter()
+            .enumerate()
+            .filter(|(_, mu)| !decouple || mu.class == Symmetry::Symmetric)
+            .min_by(|a, b| {
+                let da = (a.1.re - 1.0).hypot(a.1.im);
+                let db = (b.1.re - 1.0).hypot(b.1.im);
+                da.total_cmp(&db)
+            })
+            .map(|(k, _)| k)
+    };
     if let Some(k) = phase {
         mults[k].trivial = Some("phase");
     }
@@ -192,6 +238,7 @@ pub fn analyse(
     ];
     for (k, name) in super::symmetry::NEUTRAL_NAMES.iter().enumerate() {
         let d = mb[(m + k, m + k)];
+        let d = if squared { d * d } else { d };
         let mut mu = multiplier(d, 0.0, period_s, classes[k], 1.0);
         mu.trivial = Some(name);
         mults.push(mu);

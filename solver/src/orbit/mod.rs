@@ -5,8 +5,14 @@
 //!   derivative stepped as one `2N × 2N` tangent block (faer matmul);
 //! - [`symmetry`] — reflection, neutral directions (shift, strain, total
 //!   regulator) and the orthonormal basis the orbit is sought in;
-//! - [`shooting`] — bordered Newton on `(y, T)` with a phase condition;
+//! - [`shooting`] — bordered Newton on `(y, T)` with a phase condition, on
+//!   the period map (symmetric orbit) or the reflected half-period map
+//!   `R Φ_{T/2}` (antisymmetric orbit, half the cost, `μ = ν²`);
 //! - [`floquet`] — multipliers per symmetry class, trivial ones flagged;
+//! - [`leading`] — cheap leading multipliers per class by subspace
+//!   iteration with a few tangent columns, with residual error estimates;
+//! - [`picard`] — [`solve_leading`]: orbit plus leading multipliers from a
+//!   good guess by Newton–Picard on that subspace (no `2N`-column tangent);
 //! - [`guess`] — starting guesses from a simulated approach to the orbit;
 //! - [`continuation`] — a branch in Pe from its Hopf point (the Hopf
 //!   eigenvector and period `2π/ω`) with step control and detection of
@@ -21,7 +27,9 @@
 pub mod continuation;
 pub mod floquet;
 pub mod guess;
+pub mod leading;
 pub mod period_map;
+pub mod picard;
 pub mod shooting;
 pub mod symmetry;
 
@@ -30,8 +38,10 @@ use crate::model::Model;
 use crate::stability::Symmetry;
 use floquet::Floquet;
 use serde::Serialize;
-use shooting::{ShootingOptions, Shot};
+use shooting::{MapKind, ShootingOptions, Shot};
 use symmetry::{reflect, Basis};
+
+pub use picard::{solve_leading, LeadingOrbit};
 
 /// The two orbit branches born at the HSS's Hopf points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -61,6 +71,17 @@ impl Branch {
         match self {
             Branch::Symmetric => "symmetric",
             Branch::Antisymmetric => "antisymmetric",
+        }
+    }
+
+    /// The map the shooting closes: the period map for the symmetric
+    /// branch, the reflected half-period map `R Φ_{T/2}` for the
+    /// antisymmetric one (half the cost; multipliers `μ = ν²`, see
+    /// [`shooting`]).
+    pub fn map_kind(self) -> MapKind {
+        match self {
+            Branch::Symmetric => MapKind::Period,
+            Branch::Antisymmetric => MapKind::HalfReflected,
         }
     }
 
@@ -148,13 +169,18 @@ impl Orbit {
                 dw.iter().map(|a| a * a).sum::<f64>().sqrt() / ynorm
             }
         };
-        let floquet = floquet::analyse(
-            &shot.monodromy,
-            basis.sym.len(),
-            basis.anti.len(),
-            shot.period_s,
-            branch == Branch::Symmetric,
-        )?;
+        let floquet = match &shot.half_monodromy {
+            None => floquet::analyse(
+                &shot.monodromy,
+                basis.sym.len(),
+                basis.anti.len(),
+                shot.period_s,
+                branch == Branch::Symmetric,
+            )?,
+            Some(mh) => {
+                floquet::analyse_half_period(mh, basis.sym.len(), basis.anti.len(), shot.period_s)?
+            }
+        };
         let last = *shot.position_um.last().unwrap_or(&0.0);
         Ok(Orbit {
             branch,
@@ -190,7 +216,7 @@ pub fn solve(
     if branch == Branch::Symmetric {
         symmetrise(&mut guess);
     }
-    let shot = shooting::shoot(&mut map, &basis, &guess, t_guess, opts)?;
+    let shot = shooting::shoot_with(&mut map, &basis, &guess, t_guess, opts, branch.map_kind())?;
     Orbit::from_shot(model, &basis, branch, shot, map.scheme())
 }
 

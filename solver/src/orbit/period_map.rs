@@ -12,8 +12,18 @@
 //! ```
 //!
 //! with `J_E = J - [0 0; 0 D L_N]` the Jacobian of the explicit part and `J`
-//! the analytic Jacobian of the whole right-hand side
-//! ([`crate::scheme::linearised::LinearisedImex::assemble`]). So the product
+//! the analytic Jacobian of the whole right-hand side (the formulas of
+//! [`crate::scheme::linearised`]). `J_E` is never formed: with
+//! `Δ = [ΔU; ΔC]` and `Δ' = [ΔU; T'(c)∘ΔC]`,
+//!
+//! ```text
+//!   J_E Δ = [ [Q W_u | Q W_T] Δ' ;  A ( c ∘ ([P W_u | P W_T] Δ') + w ∘ ΔC ) ]
+//! ```
+//!
+//! (the two `N × 2N` blocks stacked into one `2N × 2N` matrix `K`, so a stage
+//! costs the products `K Δ'` and `A V`: `5 N² m` multiply-adds instead of
+//! assembling `J_E` (`2 N³`) and multiplying it (`4 N² m`); with few columns
+//! `m ≪ 2N` the tangent is as cheap as a few state steps). So the product
 //! of the step derivatives is the derivative of the discrete `n`-step map to
 //! round-off (no truncation error of its own): Newton on it converges
 //! quadratically, and its eigenvalues are the Floquet multipliers of the
@@ -41,10 +51,12 @@ pub struct FlowMap<'m> {
     /// (`None` for an explicit stage).
     h: f64,
     inverses: Vec<Option<Dense>>,
-    /// Jacobian assembler (only its [`LinearisedImex::assemble`] is used).
-    jac: LinearisedImex,
-    /// `J_E` at the current stage (`2N × 2N`, row-major).
-    je: Dense,
+    /// `K = [Q W_u | Q W_T ; P W_u | P W_T]` (`2N × 2N`, row-major).
+    mech: Dense,
+    /// `T(c)`, `T'(c)` and the advection velocity `w` at the current stage.
+    tension: Vec<f64>,
+    slope: Vec<f64>,
+    w: Vec<f64>,
     ke: Vec<Vec<f64>>,
     ki: Vec<Vec<f64>>,
     stage: Vec<f64>,
@@ -56,6 +68,9 @@ pub struct FlowMap<'m> {
     dki: Vec<Vec<f64>>,
     dstage: Vec<f64>,
     drhs: Vec<f64>,
+    /// `Δ'` (`2N × m`) and `V` (`N × m`) of the matrix-free `J_E` product.
+    dprime: Vec<f64>,
+    dv: Vec<f64>,
     /// Steps taken so far (diagnostics).
     pub steps: u64,
 }
@@ -72,20 +87,26 @@ impl<'m> FlowMap<'m> {
         }
         let n = model.n();
         let s = tableau.stages;
-        // Any tableau with one implicit diagonal serves for the Jacobian assembler.
+        // Any tableau with one implicit diagonal serves for the operators.
         let jac = LinearisedImex::new(
             model,
             crate::scheme::tableau::ars443().checked()?,
             Coupling::Full,
         )?;
+        let (pw, qw) = jac.mechanics_blocks();
+        let mut mech = Dense::zeros(2 * n, 2 * n);
+        mech.data[..2 * n * n].copy_from_slice(&qw.data);
+        mech.data[2 * n * n..].copy_from_slice(&pw.data);
         Ok(FlowMap {
             model,
             tableau,
             n,
             h: f64::NAN,
             inverses: vec![None; s],
-            jac,
-            je: Dense::zeros(2 * n, 2 * n),
+            mech,
+            tension: vec![0.0; n],
+            slope: vec![0.0; n],
+            w: vec![0.0; n],
             ke: vec![vec![0.0; 2 * n]; s],
             ki: vec![vec![0.0; n]; s],
             stage: vec![0.0; 2 * n],
@@ -96,6 +117,8 @@ impl<'m> FlowMap<'m> {
             dki: vec![Vec::new(); s],
             dstage: Vec::new(),
             drhs: Vec::new(),
+            dprime: Vec::new(),
+            dv: Vec::new(),
             steps: 0,
         })
     }
@@ -175,6 +198,8 @@ impl<'m> FlowMap<'m> {
             }
             self.dstage.resize(big, 0.0);
             self.drhs.resize(self.n * m, 0.0);
+            self.dprime.resize(big, 0.0);
+            self.dv.resize(self.n * m, 0.0);
         }
         observe(0, x);
         for k in 1..=steps {
@@ -285,11 +310,7 @@ impl<'m> FlowMap<'m> {
                 .implicit_rhs(sc, &mut self.ki[i], &mut self.scratch);
             if let Some((_, m)) = tangent.as_ref() {
                 let m = *m;
-                self.explicit_jacobian(i)?;
-                let je = MatRef::from_row_major_slice(&self.je.data, 2 * n, 2 * n);
-                let ds = MatRef::from_column_major_slice(&self.dstage, 2 * n, m);
-                let dst = MatMut::from_column_major_slice_mut(&mut self.dke[i], 2 * n, m);
-                matmul(dst, Accum::Replace, je, ds, 1.0, Par::Seq);
+                self.explicit_tangent(i, m)?;
                 let dl = self.model.diffusion_operator();
                 let a = MatRef::from_row_major_slice(&dl.data, n, n);
                 let dc =
@@ -329,21 +350,49 @@ impl<'m> FlowMap<'m> {
         Ok(())
     }
 
-    /// `J_E` at the current stage state into `self.je`.
-    fn explicit_jacobian(&mut self, _stage: usize) -> Result<()> {
+    /// `dke[stage] = J_E(Y_i) ΔY_i` for the `m` columns of `dstage`,
+    /// matrix-free (module docs).
+    fn explicit_tangent(&mut self, stage: usize, m: usize) -> Result<()> {
         let n = self.n;
         let (su, sc) = self.stage.split_at(n);
-        self.jac
-            .assemble(self.model, su, sc)
+        self.model
+            .advection_velocity_into(su, sc, &mut self.tension, &mut self.w)
             .map_err(|e| with_time(e, f64::NAN))?;
-        self.je.data.copy_from_slice(&self.jac.jacobian().data);
-        let dl = self.model.diffusion_operator();
-        for i in 0..n {
-            let row = &mut self.je.data[(n + i) * 2 * n + n..(n + i + 1) * 2 * n];
-            for (v, d) in row.iter_mut().zip(dl.row(i)) {
-                *v -= d;
+        let xi = self.model.params.xi();
+        for (t, &cj) in self.slope.iter_mut().zip(sc) {
+            *t = -xi / ((1.0 + cj) * (1.0 + cj));
+        }
+        // Δ' = [ΔU; T'(c) ∘ ΔC].
+        for col in 0..m {
+            let (src, dst) = (
+                &self.dstage[col * 2 * n..(col + 1) * 2 * n],
+                &mut self.dprime[col * 2 * n..(col + 1) * 2 * n],
+            );
+            dst[..n].copy_from_slice(&src[..n]);
+            for ((d, s), t) in dst[n..].iter_mut().zip(&src[n..]).zip(&self.slope) {
+                *d = s * t;
             }
         }
+        // dke = K Δ' (u rows final; c rows hold [P W] Δ').
+        let k = MatRef::from_row_major_slice(&self.mech.data, 2 * n, 2 * n);
+        let dp = MatRef::from_column_major_slice(&self.dprime, 2 * n, m);
+        let dst = MatMut::from_column_major_slice_mut(&mut self.dke[stage], 2 * n, m);
+        matmul(dst, Accum::Replace, k, dp, 1.0, Par::Seq);
+        // V = c ∘ ([P W] Δ') + w ∘ ΔC; c rows = A V.
+        for col in 0..m {
+            let pwd = &self.dke[stage][col * 2 * n + n..(col + 1) * 2 * n];
+            let dc = &self.dstage[col * 2 * n + n..(col + 1) * 2 * n];
+            let v = &mut self.dv[col * n..(col + 1) * n];
+            for j in 0..n {
+                v[j] = sc[j] * pwd[j] + self.w[j] * dc[j];
+            }
+        }
+        let a = self.model.advection_operator();
+        let a = MatRef::from_row_major_slice(&a.data, n, n);
+        let v = MatRef::from_column_major_slice(&self.dv, n, m);
+        let dst =
+            MatMut::from_column_major_slice_with_stride_mut(&mut self.dke[stage][n..], n, m, 2 * n);
+        matmul(dst, Accum::Replace, a, v, 1.0, Par::Seq);
         Ok(())
     }
 }

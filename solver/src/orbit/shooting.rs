@@ -10,7 +10,19 @@
 //!   f_refᵀ (y - y_ref)     = 0          (phase: orthogonal to the vector field at the last iterate)
 //! ```
 //!
-//! with `f_ref = Q_Wᵀ F(x_ref)` (as in AUTO and BifurcationKit). `Φ_T` takes
+//! with `f_ref = Q_Wᵀ F(x_ref)` (as in AUTO and BifurcationKit).
+//!
+//! **Half-period map.** An antisymmetric orbit satisfies `R Φ_{T/2}(x_0) =
+//! x_0` (`R` the reflection of [`super::symmetry`]): the reflection maps the
+//! orbit onto itself shifted by half a period. With [`MapKind::HalfReflected`]
+//! the shooting closes `P(x) = R Φ_{T/2}(x)` instead of `Φ_T`: half the steps
+//! (and half the tangent block), `∂P/∂T = F(P(x)) / 2` (equivariance
+//! `R F(x) = F(R x)`). Since `R` commutes with the flow and `R² = I`,
+//! `P² = Φ_T`, so the monodromy is `M = M_h²` with the half-period monodromy
+//! `M_h = R DΦ_{T/2}`, and the Floquet multipliers are `μ = ν²` for the
+//! eigenvalues `ν` of `M_h` (same eigenvectors). The discrete map with `n`
+//! (even) steps is `P²` exactly, so both shootings find the same discrete
+//! orbit. `Φ_T` takes
 //! `n` fixed steps of `h = T/n` (`n` chosen once from the first guess). The
 //! bordered Jacobian
 //! `[Q_Wᵀ M Q_W - I, Q_Wᵀ F(Φ_T); f_refᵀ, 0]` is solved by dense LU (faer,
@@ -21,9 +33,28 @@
 //! near convergence (chord steps in between).
 
 use super::period_map::FlowMap;
-use super::symmetry::Basis;
+use super::symmetry::{reflect, Basis};
 use crate::error::{Error, Result};
 use crate::linalg::{Dense, Lu};
+
+/// The map whose fixed point the shooting seeks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapKind {
+    /// The period map `Φ_T`.
+    Period,
+    /// The reflected half-period map `R Φ_{T/2}` (antisymmetric orbits).
+    HalfReflected,
+}
+
+impl MapKind {
+    /// Fraction of the period the map covers (`∂map/∂T = fraction · F`).
+    pub fn fraction(self) -> f64 {
+        match self {
+            MapKind::Period => 1.0,
+            MapKind::HalfReflected => 0.5,
+        }
+    }
+}
 
 /// Settings of the shooting.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,8 +92,11 @@ pub struct Shot {
     pub iterations: usize,
     /// Period maps with the tangent block (the costly ones).
     pub tangent_maps: usize,
-    /// `Bᵀ M B` (`2N × 2N`) at `x_0`.
+    /// `Bᵀ M B` (`2N × 2N`) at `x_0` (for the half-period map `M_h²`).
     pub monodromy: Dense,
+    /// `Bᵀ M_h B` with `M_h = R DΦ_{T/2}` when the shooting used the
+    /// half-period map ([`MapKind::HalfReflected`]), else `None`.
+    pub half_monodromy: Option<Dense>,
     /// `u(0, t_k)` (µm) and `c(0, t_k)` at every step `k = 0..=n`.
     pub position_um: Vec<f64>,
     /// `c(0, t_k)`.
@@ -75,7 +109,9 @@ pub(super) fn norm(v: &[f64]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()
 }
 
-/// One map evaluation: `Φ_T(x)` and, if asked, `Bᵀ M B`; plus the traces.
+/// One map evaluation: the map's image of `x` and, if asked, `Bᵀ (DP) B`
+/// of the map `P` (period or reflected half-period map); plus the traces
+/// over the full period.
 pub(super) struct Eval {
     pub(super) end: Vec<f64>,
     pub(super) mb: Option<Dense>,
@@ -84,6 +120,8 @@ pub(super) struct Eval {
     pub(super) half: Vec<f64>,
 }
 
+/// Evaluate the map of `kind` at `x` (period `period` s in `steps` steps,
+/// `steps` even), with the projected tangent if `tangent`.
 pub(super) fn evaluate(
     map: &mut FlowMap,
     basis: &Basis,
@@ -91,25 +129,49 @@ pub(super) fn evaluate(
     period: f64,
     steps: usize,
     tangent: bool,
+    kind: MapKind,
 ) -> Result<Eval> {
     let n2 = x.len();
+    let nn = n2 / 2;
     let mut end = x.to_vec();
     let h = period / steps as f64;
+    let taken = match kind {
+        MapKind::Period => steps,
+        MapKind::HalfReflected => steps / 2,
+    };
     let mut block = if tangent { basis.block() } else { Vec::new() };
     let (mut position, mut c_left) = (Vec::with_capacity(steps + 1), Vec::with_capacity(steps + 1));
+    // Right-end traces, reflected: `-u(L)` and `c(L)` (the second half of an
+    // antisymmetric orbit's left-end traces).
+    let (mut pos_r, mut c_r) = (Vec::new(), Vec::new());
     let mut half = Vec::new();
-    let nn = n2 / 2;
     let obs = |k: usize, s: &[f64]| {
         position.push(s[0]);
         c_left.push(s[nn]);
+        if kind == MapKind::HalfReflected && k > 0 {
+            pos_r.push(-s[nn - 1]);
+            c_r.push(s[n2 - 1]);
+        }
         if k == steps / 2 {
             half = s.to_vec();
         }
     };
     if tangent {
-        map.advance(&mut end, h, steps, Some((&mut block, n2)), obs)?;
+        map.advance(&mut end, h, taken, Some((&mut block, n2)), obs)?;
     } else {
-        map.advance(&mut end, h, steps, None, obs)?;
+        map.advance(&mut end, h, taken, None, obs)?;
+    }
+    if kind == MapKind::HalfReflected {
+        end = reflect(&end);
+        for col in block.chunks_exact_mut(n2) {
+            let r = reflect(col);
+            col.copy_from_slice(&r);
+        }
+        // x(T/2 + t) = R Φ_t(x) + (Φ_{T/2}(x) - R x): the offset is the
+        // affine part of u the half-period map leaves (exact symmetries).
+        let (off_u, off_c) = (half[0] + x[nn - 1], half[nn] - x[n2 - 1]);
+        position.extend(pos_r.iter().map(|v| v + off_u));
+        c_left.extend(c_r.iter().map(|v| v + off_c));
     }
     let mb = tangent.then(|| {
         let cols: Vec<&Vec<f64>> = basis.columns().collect();
@@ -131,13 +193,101 @@ pub(super) fn evaluate(
     })
 }
 
-/// Newton shooting from the guess `(x_guess, t_guess)`.
+/// `Bᵀ (DP) B` (`2N × 2N`) of the map `P` of `kind` at `x` (period
+/// `period_s` s in `steps` steps): the monodromy for [`MapKind::Period`],
+/// the half-period monodromy `Bᵀ R DΦ_{T/2} B` for [`MapKind::HalfReflected`].
+pub fn monodromy(
+    map: &mut FlowMap,
+    basis: &Basis,
+    x: &[f64],
+    period_s: f64,
+    steps: usize,
+    kind: MapKind,
+) -> Result<Dense> {
+    Ok(evaluate(map, basis, x, period_s, steps, true, kind)?
+        .mb
+        .expect("tangent requested"))
+}
+
+/// `a²` for a square matrix.
+fn square(a: &Dense) -> Dense {
+    let k = a.rows;
+    let mut out = Dense::zeros(k, k);
+    let src = faer::MatRef::from_row_major_slice(&a.data, k, k);
+    let dst = faer::MatMut::from_row_major_slice_mut(&mut out.data, k, k);
+    faer::linalg::matmul::matmul(dst, faer::Accum::Replace, src, src, 1.0, faer::Par::Seq);
+    out
+}
+
+/// What a Newton loop knows when its residual is below tolerance.
+pub(super) struct Converged {
+    pub(super) x: Vec<f64>,
+    pub(super) period: f64,
+    pub(super) steps: usize,
+    pub(super) residual: f64,
+    pub(super) iterations: usize,
+    pub(super) tangent_maps: usize,
+    pub(super) kind: MapKind,
+}
+
+/// Close a converged Newton loop: the monodromy from the last evaluation
+/// `ev` (or from one more tangent map if it had none) and the [`Shot`].
+pub(super) fn close(map: &mut FlowMap, basis: &Basis, c: Converged, ev: Eval) -> Result<Shot> {
+    let mut tangent_maps = c.tangent_maps;
+    let mb = match ev.mb {
+        Some(mb) => mb,
+        None => {
+            tangent_maps += 1;
+            evaluate(map, basis, &c.x, c.period, c.steps, true, c.kind)?
+                .mb
+                .expect("tangent requested")
+        }
+    };
+    let (monodromy, half_monodromy) = match c.kind {
+        MapKind::Period => (mb, None),
+        MapKind::HalfReflected => (square(&mb), Some(mb)),
+    };
+    Ok(Shot {
+        x0: c.x,
+        period_s: c.period,
+        steps: c.steps,
+        residual: c.residual,
+        iterations: c.iterations,
+        tangent_maps,
+        monodromy,
+        half_monodromy,
+        position_um: ev.position,
+        c_left: ev.c_left,
+        x_half: ev.half,
+    })
+}
+
+/// Steps per period for a period `t` (s) at target step `dt` (s): `⌈t/dt⌉`
+/// rounded up to even.
+pub(super) fn steps_for(t: f64, dt: f64) -> usize {
+    let s = (t / dt).ceil() as usize;
+    s + s % 2
+}
+
+/// Newton shooting on the period map from the guess `(x_guess, t_guess)`.
 pub fn shoot(
     map: &mut FlowMap,
     basis: &Basis,
     x_guess: &[f64],
     t_guess: f64,
     opts: &ShootingOptions,
+) -> Result<Shot> {
+    shoot_with(map, basis, x_guess, t_guess, opts, MapKind::Period)
+}
+
+/// Newton shooting on the map of `kind` from the guess `(x_guess, t_guess)`.
+pub fn shoot_with(
+    map: &mut FlowMap,
+    basis: &Basis,
+    x_guess: &[f64],
+    t_guess: f64,
+    opts: &ShootingOptions,
+    kind: MapKind,
 ) -> Result<Shot> {
     if !(t_guess.is_finite() && t_guess > 0.0) {
         return Err(Error::Invalid(format!(
@@ -152,10 +302,7 @@ pub fn shoot(
     let dev: Vec<f64> = x_guess.iter().zip(&xc).map(|(a, b)| a - b).collect();
     let mut y = basis.w_coords(&dev);
     let mut period = t_guess;
-    let steps = {
-        let s = (t_guess / opts.dt_s).ceil() as usize;
-        s + s % 2
-    };
+    let steps = steps_for(t_guess, opts.dt_s);
     let m = basis.w_dim();
     let mut lu: Option<Lu> = None;
     let mut prev_res = f64::INFINITY;
@@ -169,7 +316,7 @@ pub fn shoot(
             .collect();
         let near = prev_res < 1e3 * opts.tol;
         let want_tangent = lu.is_none() || near;
-        let ev = evaluate(map, basis, &x, period, steps, want_tangent)?;
+        let ev = evaluate(map, basis, &x, period, steps, want_tangent, kind)?;
         if ev.mb.is_some() {
             tangent_maps += 1;
         }
@@ -183,25 +330,16 @@ pub fn shoot(
             );
         }
         if res <= opts.tol {
-            let mb = match ev.mb {
-                Some(mb) => mb,
-                None => {
-                    tangent_maps += 1;
-                    evaluate(map, basis, &x, period, steps, true)?.mb.unwrap()
-                }
-            };
-            return Ok(Shot {
-                x0: x,
-                period_s: period,
+            let c = Converged {
+                x,
+                period,
                 steps,
                 residual: res,
                 iterations: it,
                 tangent_maps,
-                monodromy: mb,
-                position_um: ev.position,
-                c_left: ev.c_left,
-                x_half: ev.half,
-            });
+                kind,
+            };
+            return close(map, basis, c, ev);
         }
         // A chord step that did not contract enough: refresh the Jacobian.
         if ev.mb.is_none() && res > 0.1 * prev_res {
@@ -210,7 +348,11 @@ pub fn shoot(
             continue;
         }
         prev_res = res;
-        let f_end = basis.w_coords(&map.rhs(&ev.end)?);
+        let f_end: Vec<f64> = basis
+            .w_coords(&map.rhs(&ev.end)?)
+            .iter()
+            .map(|v| v * kind.fraction())
+            .collect();
         let f_ref = basis.w_coords(&map.rhs(&x)?);
         if let Some(mb) = &ev.mb {
             let mut a = Dense::zeros(m + 1, m + 1);

@@ -191,6 +191,18 @@ impl LinearisedImex {
         &self.jac
     }
 
+    /// `[P W_u | P W_T]` and `[Q W_u | Q W_T]` (each `N × 2N`), for
+    /// matrix-free products with `J` (`crate::orbit::period_map`).
+    pub(crate) fn mechanics_blocks(&self) -> (&Dense, Dense) {
+        let n = self.nodes;
+        let mut qw = Dense::zeros(n, 2 * n);
+        for i in 0..n {
+            qw.row_mut(i)[..n].copy_from_slice(self.qw_u.row(i));
+            qw.row_mut(i)[n..].copy_from_slice(self.qw_t.row(i));
+        }
+        (&self.pw, qw)
+    }
+
     /// Form `J` at `(u, c)` into `self.jac` (no allocation).
     pub fn assemble(&mut self, model: &Model, u: &[f64], c: &[f64]) -> Result<()> {
         let n = self.nodes;

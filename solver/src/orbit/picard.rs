@@ -1,0 +1,237 @@
+//! An orbit and its leading multipliers from a good guess, without the full
+//! `2N`-column tangent: Newton–Picard (Lust, Roose, Spence, Champneys 1998)
+//! on the subspace of [`super::leading`].
+//!
+//! Every iteration is one pass of the map (period map, or the reflected
+//! half-period map of an antisymmetric orbit) with the `k` columns `V` of the
+//! current subspace as tangent, giving the residual `r = Q_Wᵀ(P(x) - x)` and
+//! `Z = M_W V`. The correction `Δy = V a + q` (`q ⊥ V`) solves
+//!
+//! ```text
+//!   (Vᵀ Z - I) a + Vᵀ f_end δT       = -Vᵀ r             (Newton on span V)
+//!   q = P_Q (r + Z a + f_end δT)                         (one Picard step on V^⊥)
+//!   f_refᵀ (V a + q)                 = 0                 (phase)
+//! ```
+//!
+//! (`P_Q = I - V Vᵀ`, `f_end = ∂P/∂T`, `f_ref = Q_Wᵀ F(x)`); the neglected
+//! terms are `M_W q` on `V^⊥`, so the iteration converges linearly at about
+//! the first multiplier left out of `V` (plus the coupling `Vᵀ M_W P_Q`),
+//! not quadratically. After the Newton step, `V ← orth(Z)` (one step of
+//! subspace iteration), and the Ritz values of `Vᵀ Z` are the leading
+//! multipliers at the current point. It stops when the residual is below
+//! the shooting tolerance *and* the leading Ritz pair of each class meets
+//! [`super::leading::LeadingOptions::tol`] at that same point.
+//!
+//! The orbit found is the same fixed point of the same discrete map as
+//! [`super::solve`]'s (same steps per period for the same guess); only the
+//! Floquet spectrum is partial.
+
+use super::leading::{pass, ritz_step, Leading, LeadingOptions, Ritz, Subspace};
+use super::period_map::FlowMap;
+use super::shooting::{norm, steps_for, ShootingOptions};
+use super::symmetry::Basis;
+use super::{symmetrise, Branch};
+use crate::error::{Error, Result};
+use crate::linalg::{dot, Dense, Lu};
+use crate::model::Model;
+use crate::scheme::tableau::ars443;
+use crate::stability::Symmetry;
+
+/// An orbit with its leading multipliers (no full spectrum).
+#[derive(Debug, Clone)]
+pub struct LeadingOrbit {
+    /// Branch.
+    pub branch: Branch,
+    /// Period `T` (s).
+    pub period_s: f64,
+    /// Steps per period.
+    pub steps: usize,
+    /// Step `T/n` (s).
+    pub dt_s: f64,
+    /// Residual `|Q_Wᵀ(P(x_0) - x_0)| / |y|` of the map `P` closed
+    /// ([`Branch::map_kind`]).
+    pub residual: f64,
+    /// Passes of the map (each with `k` tangent columns).
+    pub passes: usize,
+    /// The leading multipliers at `x0`.
+    pub leading: Leading,
+    /// The initial state `[u (µm); c]` on the orbit.
+    pub x0: Vec<f64>,
+    /// The final subspace: a start for a neighbouring orbit.
+    pub subspace: Subspace,
+}
+
+impl LeadingOrbit {
+    /// The leading non-trivial multiplier of `class`.
+    pub fn lead(&self, class: Symmetry) -> Option<&Ritz> {
+        self.leading.leading(class)
+    }
+}
+
+/// Find the orbit of `branch` for `model` from a good guess `(x_guess,
+/// t_guess)` (a neighbouring orbit's `x0` and period, or a simulated state
+/// near the orbit) and its leading multiplier per class, by Newton–Picard
+/// (module docs). `start`: a subspace from a neighbouring orbit
+/// ([`LeadingOrbit::subspace`]), or `None` for a fresh one. Iterations are
+/// capped by `opts.max_iterations + lopts.max_passes`.
+pub fn solve_leading(
+    model: &Model,
+    branch: Branch,
+    x_guess: &[f64],
+    t_guess: f64,
+    opts: &ShootingOptions,
+    lopts: &LeadingOptions,
+    start: Option<Subspace>,
+) -> Result<LeadingOrbit> {
+    if !(t_guess.is_finite() && t_guess > 0.0) {
+        return Err(Error::Invalid(format!(
+            "shooting needs a positive period guess, got {t_guess} s"
+        )));
+    }
+    let basis = Basis::new(model);
+    let mut map = FlowMap::new(model, ars443())?;
+    let kind = branch.map_kind();
+    let n = model.n();
+    let mut xc = vec![0.0; 2 * n];
+    xc[n..].iter_mut().for_each(|v| *v = model.params.c0);
+    let mut guess = x_guess.to_vec();
+    if branch == Branch::Symmetric {
+        symmetrise(&mut guess);
+    }
+    let dev: Vec<f64> = guess.iter().zip(&xc).map(|(a, b)| a - b).collect();
+    let mut y = basis.w_coords(&dev);
+    let mut period = t_guess;
+    let steps = steps_for(t_guess, opts.dt_s);
+    let split = branch == Branch::Symmetric;
+    let mut sub = match start {
+        Some(s) => s,
+        None => {
+            let f = basis.w_coords(&map.rhs(&guess)?);
+            Subspace::start(&basis, &f, lopts.per_class, split)
+        }
+    };
+    let cap = opts.max_iterations + lopts.max_passes;
+    let mut last_res = f64::INFINITY;
+    for it in 1..=cap {
+        let x: Vec<f64> = basis
+            .from_w(&y)
+            .iter()
+            .zip(&xc)
+            .map(|(a, b)| a + b)
+            .collect();
+        let (end, z) = pass(&mut map, &basis, &x, period, steps, kind, &sub)?;
+        let diff: Vec<f64> = end.iter().zip(&x).map(|(a, b)| a - b).collect();
+        let r = basis.w_coords(&diff);
+        let res = norm(&r) / norm(&y).max(f64::MIN_POSITIVE);
+        last_res = res;
+        let f_ref = basis.w_coords(&map.rhs(&x)?);
+        let newton = res > opts.tol;
+        let step = if newton {
+            let f_end: Vec<f64> = basis
+                .w_coords(&map.rhs(&end)?)
+                .iter()
+                .map(|v| v * kind.fraction())
+                .collect();
+            Some(newton_picard_step(&sub, &z, &r, &f_end, &f_ref)?)
+        } else {
+            None
+        };
+        let (ritz, ok) = ritz_step(&mut sub, z, &basis, &f_ref, period, kind, lopts.tol)?;
+        if std::env::var_os("PORODROP_ORBIT_DEBUG").is_some() {
+            let l = ritz
+                .iter()
+                .find(|r| r.multiplier.trivial.is_none())
+                .map_or((f64::NAN, f64::NAN), |r| (r.multiplier.modulus, r.error));
+            eprintln!(
+                "picard it {it}: T {period:.10} res {res:.3e} lead {:.8} err {:.1e}",
+                l.0, l.1
+            );
+        }
+        match step {
+            None if ok => {
+                return Ok(LeadingOrbit {
+                    branch,
+                    period_s: period,
+                    steps,
+                    dt_s: period / steps as f64,
+                    residual: res,
+                    passes: it,
+                    leading: Leading {
+                        ritz,
+                        passes: it,
+                        columns: sub.len(),
+                        converged: true,
+                    },
+                    x0: x,
+                    subspace: sub,
+                });
+            }
+            None => {}
+            Some((dy, dt)) => {
+                let damp = if dt.abs() > 0.2 * period {
+                    0.2 * period / dt.abs()
+                } else {
+                    1.0
+                };
+                y.iter_mut().zip(&dy).for_each(|(a, d)| *a += damp * d);
+                period += damp * dt;
+                if !(period.is_finite() && period > 0.0) {
+                    return Err(Error::Invalid(format!(
+                        "Newton-Picard diverged: period {period} s after {it} passes"
+                    )));
+                }
+            }
+        }
+    }
+    Err(Error::Invalid(format!(
+        "Newton-Picard did not converge in {cap} passes (last residual {last_res:.2e})"
+    )))
+}
+
+/// The Newton–Picard correction `(Δy, δT)` (module docs).
+fn newton_picard_step(
+    sub: &Subspace,
+    z: &[Vec<f64>],
+    r: &[f64],
+    f_end: &[f64],
+    f_ref: &[f64],
+) -> Result<(Vec<f64>, f64)> {
+    let v: Vec<&Vec<f64>> = sub.columns().collect();
+    let k = v.len();
+    let proj = |w: &[f64]| -> Vec<f64> {
+        let mut out = w.to_vec();
+        for q in &v {
+            let d = dot(q, w);
+            out.iter_mut().zip(q.iter()).for_each(|(a, b)| *a -= d * b);
+        }
+        out
+    };
+    let g = proj(f_ref);
+    let mut a = Dense::zeros(k + 1, k + 1);
+    let mut rhs = vec![0.0; k + 1];
+    for i in 0..k {
+        for j in 0..k {
+            a[(i, j)] = dot(v[i], &z[j]) - if i == j { 1.0 } else { 0.0 };
+        }
+        a[(i, k)] = dot(v[i], f_end);
+        rhs[i] = -dot(v[i], r);
+    }
+    for j in 0..k {
+        a[(k, j)] = dot(f_ref, v[j]) + dot(&g, &z[j]);
+    }
+    a[(k, k)] = dot(&g, f_end);
+    rhs[k] = -dot(&g, r);
+    Lu::new(&a)?.solve_in_place(&mut rhs)?;
+    let dt = rhs[k];
+    let mut w: Vec<f64> = r.iter().zip(f_end).map(|(ri, fi)| ri + fi * dt).collect();
+    for (j, zj) in z.iter().enumerate() {
+        w.iter_mut().zip(zj).for_each(|(a, b)| *a += rhs[j] * b);
+    }
+    let mut dy = proj(&w);
+    for (j, vj) in v.iter().enumerate() {
+        dy.iter_mut()
+            .zip(vj.iter())
+            .for_each(|(a, b)| *a += rhs[j] * b);
+    }
+    Ok((dy, dt))
+}

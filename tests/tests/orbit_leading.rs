@@ -1,0 +1,157 @@
+//! Cheap leading multipliers (subspace iteration, Newton–Picard) and the
+//! half-period map against the dense monodromy, at the Fig. 1 point
+//! (Pe 6, γ 1e-5 kg/s, N 48, step 0.05 s).
+//!
+//! Error analysis behind the bounds:
+//! - Both shootings find the same fixed point of the same discrete map (same
+//!   steps per period), each to a relative residual `<= 1e-10` of `|y|`; the
+//!   periods then agree to that residual over the conditioning of the
+//!   bordered Jacobian, `(I - M)` restricted off the phase direction, whose
+//!   smallest singular value is `>= 1 - |μ|` of the multipliers nearest 1
+//!   (0.18 for |μ| 1.18; 0.62 for 0.38): bound `1e-10 · |y| / 0.1` with
+//!   `|y| ≈ 10`, `1e-8` s.
+//! - A Ritz value `θ` with residual `ρ` is an exact eigenvalue of `M + E`,
+//!   `|E| = ρ`: for a well-conditioned eigenvalue its error is `≈ ρ`. The
+//!   test allows the reported estimate plus the multiplier change caused by
+//!   the two solutions' distance (Lipschitz in `x_0` with the `10 |y|`-scale
+//!   residual above): `1e-8`.
+//! - Half-period map: `M = M_h²` holds exactly for the discrete map at an
+//!   exact fixed point; at the computed one (residual `1e-12`) the full and
+//!   half monodromy spectra differ by that residual times the eigenvalue
+//!   condition (≤ 1e3 here): bound `1e-8`.
+
+use solver::orbit::floquet::{analyse, Floquet};
+use solver::orbit::leading::{leading, LeadingOptions};
+use solver::orbit::shooting::{monodromy, MapKind, ShootingOptions};
+use solver::orbit::symmetry::Basis;
+use solver::orbit::{guess, period_map::FlowMap, solve, solve_leading, Branch, Orbit};
+use solver::scheme::tableau::ars443;
+use solver::stability::Symmetry;
+use solver::{Model, Params};
+
+fn model() -> Model {
+    Model::new(Params {
+        pe: 6.0,
+        gamma: 1e-5,
+        n: 48,
+        ..Params::default()
+    })
+    .unwrap()
+}
+
+fn lead(f: &Floquet, c: Symmetry) -> (f64, f64) {
+    let m = f.leading(c).unwrap();
+    (m.re, m.im.abs())
+}
+
+fn check_leading(m: &Model, branch: Branch) -> Orbit {
+    let g = guess::from_simulation(m, branch, 0.05, 20000.0).unwrap();
+    let opts = ShootingOptions::default();
+    let dense = solve(m, branch, &g.x, g.period_s, &opts).unwrap();
+    let cheap = solve_leading(
+        m,
+        branch,
+        &g.x,
+        g.period_s,
+        &opts,
+        &LeadingOptions::default(),
+        None,
+    )
+    .unwrap();
+    assert!(cheap.residual <= 1e-10, "residual {}", cheap.residual);
+    assert!(cheap.leading.converged);
+    assert_eq!(cheap.steps, dense.steps);
+    let dt = (cheap.period_s - dense.period_s).abs();
+    assert!(
+        dt <= 1e-8,
+        "{branch:?}: period {} vs {} ({dt:e})",
+        cheap.period_s,
+        dense.period_s
+    );
+    for class in [Symmetry::Symmetric, Symmetry::Antisymmetric] {
+        let (re, im) = lead(&dense.floquet, class);
+        let r = cheap.lead(class).unwrap();
+        let d = (r.multiplier.re - re).hypot(r.multiplier.im.abs() - im);
+        eprintln!(
+            "{branch:?} {class:?}: dense |μ| {} ritz {} (|Δμ| {d:.2e}, estimate {:.2e}, {} passes x {} columns)",
+            re.hypot(im),
+            r.multiplier.modulus,
+            r.error,
+            cheap.passes,
+            cheap.leading.columns
+        );
+        assert!(
+            d <= r.error + 1e-8,
+            "{branch:?} {class:?}: |Δμ| {d:e} > estimate {:e}",
+            r.error
+        );
+    }
+    // At the same point: subspace iteration on the dense orbit's x0, whose
+    // Ritz values must match the dense spectrum within their own estimates
+    // (plus round-off of the two eigen-solvers, 1e-12).
+    let basis = Basis::new(m);
+    let mut map = FlowMap::new(m, ars443()).unwrap();
+    let (lead_here, _) = leading(
+        &mut map,
+        &basis,
+        &dense.x0,
+        dense.period_s,
+        dense.steps,
+        branch.map_kind(),
+        branch == Branch::Symmetric,
+        None,
+        &LeadingOptions::default(),
+    )
+    .unwrap();
+    assert!(lead_here.converged);
+    for class in [Symmetry::Symmetric, Symmetry::Antisymmetric] {
+        let (re, im) = lead(&dense.floquet, class);
+        let r = lead_here.leading(class).unwrap();
+        let d = (r.multiplier.re - re).hypot(r.multiplier.im.abs() - im);
+        eprintln!(
+            "{branch:?} {class:?} at the dense x0: |Δμ| {d:.2e}, estimate {:.2e}",
+            r.error
+        );
+        assert!(
+            d <= r.error + 1e-12,
+            "{branch:?} {class:?}: |Δμ| {d:e} > estimate {:e}",
+            r.error
+        );
+    }
+    dense
+}
+
+#[test]
+fn newton_picard_matches_dense_shooting_on_the_symmetric_orbit() {
+    let m = model();
+    let o = check_leading(&m, Branch::Symmetric);
+    assert_eq!(o.floquet.stable(), false);
+}
+
+#[test]
+fn half_period_multipliers_and_newton_picard_on_the_antisymmetric_orbit() {
+    let m = model();
+    let o = check_leading(&m, Branch::Antisymmetric);
+    // The dense multipliers came from M_h (μ = ν²); compare with the
+    // eigenvalues of the full-period monodromy at the same point.
+    let basis = Basis::new(&m);
+    let mut map = FlowMap::new(&m, ars443()).unwrap();
+    let full = monodromy(
+        &mut map,
+        &basis,
+        &o.x0,
+        o.period_s,
+        o.steps,
+        MapKind::Period,
+    )
+    .unwrap();
+    let f = analyse(&full, basis.sym.len(), basis.anti.len(), o.period_s, false).unwrap();
+    for class in [Symmetry::Symmetric, Symmetry::Antisymmetric] {
+        let (a, b) = (lead(&o.floquet, class), lead(&f, class));
+        let d = (a.0 - b.0).hypot(a.1 - b.1);
+        eprintln!("{class:?}: half-period {a:?}, full period {b:?} ({d:.2e})");
+        assert!(d <= 1e-8, "{class:?}: {a:?} vs {b:?}");
+    }
+    assert!(f.trivial_distance <= 1e-6);
+    assert!((o.floquet.trivial_distance - f.trivial_distance).abs() <= 1e-8);
+}
