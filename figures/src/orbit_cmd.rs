@@ -5,8 +5,9 @@ use crate::figs::common::FigError;
 use serde_json::json;
 use solver::orbit::continuation::{continue_branch, BranchRun, ContinuationOptions};
 use solver::orbit::floquet::Multiplier;
+use solver::orbit::leading::LeadingOptions;
 use solver::orbit::shooting::ShootingOptions;
-use solver::orbit::{guess, solve, Branch, Orbit};
+use solver::orbit::{guess, solve, solve_leading, Branch, Orbit};
 use solver::stability::Symmetry;
 use solver::{Model, Params};
 use std::time::Instant;
@@ -32,6 +33,10 @@ pub struct OrbitArgs {
     /// Longest simulation for the starting guess (s).
     #[arg(long = "t-max", default_value_t = 20000.0, allow_hyphen_values = true)]
     pub t_max: f64,
+    /// Only the leading multiplier per class, by Newton–Picard and subspace
+    /// iteration (`solver::orbit::solve_leading`), not the full spectrum.
+    #[arg(long)]
+    pub leading: bool,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -125,6 +130,43 @@ pub fn orbit_cmd(a: OrbitArgs) -> Result<(), FigError> {
         dt_s: a.dt,
         ..ShootingOptions::default()
     };
+    if a.leading {
+        let lo = solve_leading(
+            &model,
+            branch,
+            &g.x,
+            g.period_s,
+            &opts,
+            &LeadingOptions::default(),
+            None,
+        )?;
+        let t_shoot = t1.elapsed().as_secs_f64();
+        let lead = |c| {
+            lo.lead(c).map(|r| {
+                json!({"modulus": r.multiplier.modulus, "argument_rad": r.multiplier.argument_rad,
+                       "exponent_1_s": r.multiplier.exponent_1_s, "error": r.error})
+            })
+        };
+        let out = json!({
+            "pe": p.pe, "gamma": p.gamma, "n": p.n, "branch": branch,
+            "period_s": lo.period_s, "steps": lo.steps, "dt_s": lo.dt_s,
+            "newton_residual": lo.residual, "passes": lo.passes,
+            "tangent_columns": lo.leading.columns, "converged": lo.leading.converged,
+            "stable": lo.leading.stable(),
+            "leading_symmetric": lead(Symmetry::Symmetric),
+            "leading_antisymmetric": lead(Symmetry::Antisymmetric),
+            "timing_s": {"guess": t_guess, "shooting_and_floquet": t_shoot, "guess_simulated_s": g.simulated_s},
+        });
+        println!(
+            "{}",
+            if a.json {
+                out.to_string()
+            } else {
+                serde_json::to_string_pretty(&out).unwrap_or_default()
+            }
+        );
+        return Ok(());
+    }
     let o = solve(&model, branch, &g.x, g.period_s, &opts)?;
     let t_shoot = t1.elapsed().as_secs_f64();
     let mut out = orbit_json(&o, &p);

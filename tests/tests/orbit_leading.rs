@@ -125,7 +125,7 @@ fn check_leading(m: &Model, branch: Branch) -> Orbit {
 fn newton_picard_matches_dense_shooting_on_the_symmetric_orbit() {
     let m = model();
     let o = check_leading(&m, Branch::Symmetric);
-    assert_eq!(o.floquet.stable(), false);
+    assert!(!o.floquet.stable());
 }
 
 #[test]

@@ -43,7 +43,7 @@
 //! [`extra_sections`].
 
 mod fig1_target;
-mod orbit;
+pub mod orbit;
 mod output;
 mod run;
 mod setting;

@@ -123,3 +123,48 @@ pub fn run(log: &dyn Fn(String)) -> Result<Value, FigError> {
         json!({ "point": {"pe": 6.0, "gamma_kg_s": 1e-5, "n": 48, "dt_s": opts.dt_s}, "rows": rows }),
     )
 }
+
+/// The orbit block of the bench summary as a markdown table (for the
+/// report's speed section).
+pub fn report_table(block: &Value) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "**Periodic orbits** (`solver::orbit`, Pe 6, γ 1e-5 kg/s, N 48, step 0.05 s; \
+         wall time, the minimum of {REPEATS} runs from the same simulated guess, which is not timed; \
+         the continuation row: both branches of the `bifurcation` target at γ 1e-5):\n"
+    );
+    let _ = writeln!(
+        out,
+        "| row | wall time (s) | tangent maps or passes × columns | leading \\|μ\\| symmetric | leading \\|μ\\| antisymmetric |\n|---|---|---|---|---|"
+    );
+    let f = |v: Option<&Value>| match v.and_then(Value::as_f64) {
+        Some(x) => format!("{x:.6}"),
+        None => "—".into(),
+    };
+    for r in block["rows"].as_array().into_iter().flatten() {
+        let work = match (r.get("tangent_maps"), r.get("passes"), r.get("points")) {
+            (Some(t), _, _) => format!("{t} × {}", r["tangent_columns"]),
+            (_, Some(p), _) => format!("{p} × {}", r["tangent_columns"]),
+            (_, _, Some(p)) => format!("{p} branch points"),
+            _ => "—".into(),
+        };
+        let lead = |k: &str, kk: &str| {
+            r.get(k)
+                .map(|v| f(Some(v)))
+                .or_else(|| r.get(kk).map(|v| f(v.get("modulus"))))
+                .unwrap_or_else(|| "—".into())
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {:.3} | {work} | {} | {} |",
+            r["row"].as_str().unwrap_or("?"),
+            r["wall_s"].as_f64().unwrap_or(f64::NAN),
+            lead("lead_sym_modulus", "lead_sym"),
+            lead("lead_anti_modulus", "lead_anti"),
+        );
+    }
+    let _ = writeln!(out);
+    out
+}

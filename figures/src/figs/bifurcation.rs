@@ -46,7 +46,10 @@ pub fn options() -> ContinuationOptions {
     ContinuationOptions {
         shooting: ShootingOptions::default(),
         ds0: 0.02,
-        ds_max: 1.0,
+        // The arclength is dominated by the orbit's coordinates (µm and
+        // concentration units, |y| up to ~40): a step of 4 is a few percent
+        // of the amplitude.
+        ds_max: 12.0,
         ds_min: 1e-3,
         max_points: 100,
         growth: 2.0,
@@ -72,7 +75,11 @@ fn key(gamma: f64, branch: Branch) -> String {
         ..Params::default()
     };
     let mut h = Sha256::new();
-    h.update(b"bifurcation-v1");
+    h.update(b"bifurcation-v2");
+    // The code that turns a branch into stored rows is part of the key, so
+    // a cached result never outlives a change to it.
+    h.update(include_str!("bifurcation.rs").as_bytes());
+    h.update(include_str!("../orbit_cmd.rs").as_bytes());
     h.update(p.to_toml().as_bytes());
     h.update(format!("{:?}{}{PE_MAX}", options(), branch.name()).as_bytes());
     h.update(solver::SOLVER_REVISION.as_bytes());
@@ -243,6 +250,22 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         }
         if let Some(first_unstable) = s.rows.iter().find(|r| !r.stable) {
             numbers.insert(format!("first_unstable_pe_{tag}"), first_unstable.pe);
+        }
+        if let Some(cs) = s.crossings.as_array() {
+            for c in cs {
+                let name = format!(
+                    "crossing_pe_{}_{}_{tag}",
+                    c["kind"].as_str().unwrap_or("unknown"),
+                    c["class"].as_str().unwrap_or("unknown")
+                );
+                let mut key = name.clone();
+                let mut k = 2;
+                while numbers.contains_key(&key) {
+                    key = format!("{name}_{k}");
+                    k += 1;
+                }
+                numbers.insert(key, c["pe"].as_f64().unwrap_or(f64::NAN));
+            }
         }
         extra.insert(format!("crossings_{tag}"), s.crossings.clone());
         extra.insert(format!("stop_{tag}"), serde_json::json!(s.stop));

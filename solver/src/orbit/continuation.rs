@@ -15,12 +15,12 @@
 //! Later tangents are secants. The corrector is a chord iteration: it
 //! reuses the previous point's Jacobian (its closing monodromy and
 //! `∂Φ/∂Pe`, with the new border rows) and forms a fresh one (one tangent
-//! map plus one map at `Pe + δ`) only when a step fails to contract the
-//! residual tenfold; so a point costs one tangent map (its monodromy, for
+//! map plus one map at `Pe + δ`) only when a step fails to halve the
+//! residual; so a point costs one tangent map (its monodromy, for
 //! the multipliers) plus a few plain maps. The antisymmetric branch closes
 //! the reflected half-period map ([`super::Branch::map_kind`]). `Δs` grows
 //! by `growth` (default 1.5) after an easy corrector (the reused Jacobian
-//! sufficed within 6 iterations, or a fresh one within 3) and halves after
+//! sufficed within 10 iterations, or a fresh one within 3) and halves after
 //! a failure.
 
 use super::floquet::Multiplier;
@@ -258,8 +258,10 @@ fn correct(
                 jac: Jac { mb, dp },
             });
         }
-        // A chord step that did not contract enough: a fresh Jacobian here.
-        if ev.mb.is_none() && res > 0.1 * prev_res {
+        // A chord step that did not halve the residual: a fresh Jacobian
+        // here. (A plain map costs a small fraction of a tangent map, so a
+        // slowly contracting chord is still cheaper than a refresh.)
+        if ev.mb.is_none() && res > 0.5 * prev_res {
             prev_res = f64::INFINITY;
             lu = None;
             jac = None;
@@ -486,8 +488,8 @@ pub fn continue_branch(
             break;
         }
         // Easy corrector: the reused Jacobian sufficed (chord, linear
-        // convergence) within 6 iterations, or a fresh one within 3.
-        if (refreshed == 0 && iters <= 6) || iters <= 3 {
+        // convergence) within 10 iterations, or a fresh one within 3.
+        if (refreshed == 0 && iters <= 10) || iters <= 3 {
             ds = (ds * opts.growth).min(opts.ds_max);
         }
     }

@@ -362,6 +362,9 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
         }
         let _ = writeln!(out);
     }
+    if let Some(o) = s.get("orbit") {
+        out.push_str(&crate::bench::orbit::report_table(o));
+    }
     Ok(())
 }
 
