@@ -26,7 +26,8 @@
 use super::floquet::Multiplier;
 use super::period_map::FlowMap;
 use super::shooting::{
-    close, evaluate, norm, shoot_with, steps_for, Converged, MapKind, ShootingOptions, Shot,
+    close, evaluate, hss_origin, norm, shoot_with, state_at, steps_for, Converged, MapKind,
+    ShootingOptions, Shot,
 };
 use super::symmetry::Basis;
 use super::{Branch, Orbit};
@@ -190,8 +191,7 @@ fn correct(
 ) -> Result<Corrected> {
     let m = basis.w_dim();
     let n = basis.n;
-    let mut xc = vec![0.0; 2 * n];
-    xc[n..].iter_mut().for_each(|v| *v = base.c0);
+    let xc = hss_origin(n, base.c0);
     let steps = steps_for(z.1 * t_h, opts.dt_s);
     let mut lu: Option<Lu> = None;
     let mut jac = reuse.map(|j| Jac {
@@ -204,12 +204,7 @@ fn correct(
         let (y, tau, pe) = (&z.0, z.1, z.2);
         let model = Model::new(Params { pe, ..base.clone() })?;
         let mut map = FlowMap::new(&model, ars443())?;
-        let x: Vec<f64> = basis
-            .from_w(y)
-            .iter()
-            .zip(&xc)
-            .map(|(a, b)| a + b)
-            .collect();
+        let x = state_at(basis, &xc, y);
         let period = tau * t_h;
         // Chord: a fresh tangent only without a Jacobian to reuse.
         let want = jac.is_none();

@@ -28,7 +28,7 @@
 
 use super::leading::{pass, ritz_step, Leading, LeadingOptions, Ritz, Subspace};
 use super::period_map::FlowMap;
-use super::shooting::{norm, steps_for, ShootingOptions};
+use super::shooting::{hss_origin, norm, state_at, steps_for, ShootingOptions};
 use super::symmetry::Basis;
 use super::{symmetrise, Branch};
 use crate::error::{Error, Result};
@@ -92,8 +92,7 @@ pub fn solve_leading(
     let mut map = FlowMap::new(model, ars443())?;
     let kind = branch.map_kind();
     let n = model.n();
-    let mut xc = vec![0.0; 2 * n];
-    xc[n..].iter_mut().for_each(|v| *v = model.params.c0);
+    let xc = hss_origin(n, model.params.c0);
     let mut guess = x_guess.to_vec();
     if branch == Branch::Symmetric {
         symmetrise(&mut guess);
@@ -113,12 +112,7 @@ pub fn solve_leading(
     let cap = opts.max_iterations + lopts.max_passes;
     let mut last_res = f64::INFINITY;
     for it in 1..=cap {
-        let x: Vec<f64> = basis
-            .from_w(&y)
-            .iter()
-            .zip(&xc)
-            .map(|(a, b)| a + b)
-            .collect();
+        let x = state_at(&basis, &xc, &y);
         let (end, z) = pass(&mut map, &basis, &x, period, steps, kind, &sub)?;
         let diff: Vec<f64> = end.iter().zip(&x).map(|(a, b)| a - b).collect();
         let r = basis.w_coords(&diff);

@@ -262,6 +262,19 @@ pub(super) fn close(map: &mut FlowMap, basis: &Basis, c: Converged, ev: Eval) ->
     })
 }
 
+/// The homogeneous steady state `x_c = [0; c_0]` of `2N` entries, the origin
+/// of the orbit coordinates `y`.
+pub(super) fn hss_origin(n: usize, c0: f64) -> Vec<f64> {
+    let mut xc = vec![0.0; 2 * n];
+    xc[n..].iter_mut().for_each(|v| *v = c0);
+    xc
+}
+
+/// The full state `x_c + Q_W y`.
+pub(super) fn state_at(basis: &Basis, xc: &[f64], y: &[f64]) -> Vec<f64> {
+    basis.from_w(y).iter().zip(xc).map(|(a, b)| a + b).collect()
+}
+
 /// Steps per period for a period `t` (s) at target step `dt` (s): `⌈t/dt⌉`
 /// rounded up to even.
 pub(super) fn steps_for(t: f64, dt: f64) -> usize {
@@ -296,9 +309,7 @@ pub fn shoot_with(
     }
     let model = map.model();
     let n = model.n();
-    let c0 = model.params.c0;
-    let mut xc = vec![0.0; 2 * n];
-    xc[n..].iter_mut().for_each(|v| *v = c0);
+    let xc = hss_origin(n, model.params.c0);
     let dev: Vec<f64> = x_guess.iter().zip(&xc).map(|(a, b)| a - b).collect();
     let mut y = basis.w_coords(&dev);
     let mut period = t_guess;
@@ -308,12 +319,7 @@ pub fn shoot_with(
     let mut prev_res = f64::INFINITY;
     let mut tangent_maps = 0;
     for it in 0..opts.max_iterations {
-        let x: Vec<f64> = basis
-            .from_w(&y)
-            .iter()
-            .zip(&xc)
-            .map(|(a, b)| a + b)
-            .collect();
+        let x = state_at(basis, &xc, &y);
         let near = prev_res < 1e3 * opts.tol;
         let want_tangent = lu.is_none() || near;
         let ev = evaluate(map, basis, &x, period, steps, want_tangent, kind)?;
