@@ -117,7 +117,8 @@ pub struct Orbit {
     pub residual: f64,
     /// Newton iterations and period maps with tangents.
     pub iterations: usize,
-    /// Tangent-block period maps computed.
+    /// Tangent-block maps computed (half-period maps for the antisymmetric
+    /// branch, see [`Branch::map_kind`]).
     pub tangent_maps: usize,
     /// Symmetry defect: for the symmetric branch `|Q_aᵀ x_0| / |Q_Wᵀ x_0|`;
     /// for the antisymmetric branch `|Q_Wᵀ(R Φ_{T/2}(x_0) - x_0)| / |Q_Wᵀ x_0|`
