@@ -74,13 +74,12 @@ fn extra_sections(
         return Ok(Vec::new());
     }
     log("sweep section (ensemble stepping)".into());
-    Ok(vec![
-        (
-            "sweep".into(),
-            crate::sweep_bench::run(false, data_dir, fig_dir)?,
-        ),
-        ("orbit".into(), orbit::run(log)?),
-    ])
+    let mut sections = vec![(
+        "sweep".into(),
+        crate::sweep_bench::run(false, data_dir, fig_dir)?,
+    )];
+    sections.push(("orbit".into(), orbit::run(log)?));
+    Ok(sections)
 }
 
 /// Entry point of `porodrop bench`: the full study, or (`quick`) the CI
