@@ -45,6 +45,7 @@
 
 pub mod cache;
 mod fig1_target;
+pub mod orbit;
 mod output;
 mod run;
 mod setting;
@@ -75,10 +76,12 @@ fn extra_sections(
         return Ok(Vec::new());
     }
     log("sweep section (ensemble stepping)".into());
-    Ok(vec![(
+    let mut sections = vec![(
         "sweep".into(),
         crate::sweep_bench::run(false, data_dir, fig_dir)?,
-    )])
+    )];
+    sections.push(("orbit".into(), orbit::run(log)?));
+    Ok(sections)
 }
 
 /// Entry point of `porodrop bench`: the full study, or (`quick`) the CI
