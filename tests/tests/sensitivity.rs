@@ -1,16 +1,16 @@
 //! The `sensitivity` target, built once into a temporary data root.
 //!
 //! Checks with a derivation, not copied numbers:
-//! - exact scaling identities of the model give sum rules for the
-//!   elasticities (time scaling: `E`, `D_c` × λ makes time run λ× faster;
-//!   friction scaling: `η_g, η_f, β, γ, E` × λ leaves the dynamics unchanged)
-//!   and `∂ ln Pe_cr / ∂ ln Pe = -1` (nominal units), each within the
-//!   reported error estimates plus the stated measurement error;
-//! - the base key numbers equal Fig. 1's where they are the same
-//!   measurement, within the bounds derived in `sensitivity::measure`;
+//! - three exact scaling symmetries of the model (time, friction, length)
+//!   give sum rules for the elasticities of every key number, and
+//!   `∂ ln Pe_cr / ∂ ln Pe = -1` (nominal units), each within the sum of the
+//!   reported error estimates;
+//! - the base orbit numbers equal the simulation of Fig. 1's protocol within
+//!   that run's acceptance bounds, and Pe_cr that of the stability module;
 //! - a second build is a cache hit with equal numbers; the Parquet columns
 //!   are documented; the figure exists;
-//! - an insta snapshot of the key numbers, rounded to their error estimates.
+//! - the key numbers, elasticities, fix factors and variants against
+//!   `tests/expected/sensitivity.toml` (per-key tolerances with reasons).
 
 use figures::figs::common::{Ctx, Outcome, DATA_DIR_ENV, FIGURE_DIR_ENV, REPORT_ENV};
 use figures::figs::sensitivity::{self, Study};
@@ -61,71 +61,103 @@ fn el(s: &Study, key: &str, param: &str) -> (f64, f64) {
     )
 }
 
-/// `Σ_p E(key, p)` and `Σ_p err(key, p)` over `params`.
-fn sum(s: &Study, key: &str, params: &[&str]) -> (f64, f64) {
-    params
-        .iter()
-        .map(|p| el(s, key, p))
+/// How a key number scales: `(τ, ℓ)` = its exponent of the time unit and
+/// of the length unit (a period (1, 0), a rate (-1, 0), an amplitude (0, 1),
+/// a speed (-1, 1), Pe_cr (0, 0)).
+const DIMENSIONS: [(&str, f64, f64); 11] = [
+    ("pe_cr_antisymmetric", 0.0, 0.0),
+    ("pe_cr_symmetric", 0.0, 0.0),
+    ("onset_period_antisymmetric_s", 1.0, 0.0),
+    ("onset_period_symmetric_s", 1.0, 0.0),
+    ("symmetric_period_s", 1.0, 0.0),
+    ("antisymmetric_growth_1_s", -1.0, 0.0),
+    ("transition_time_s", 1.0, 0.0),
+    ("antisymmetric_period_s", 1.0, 0.0),
+    ("position_amplitude_um", 0.0, 1.0),
+    ("max_speed_um_s", -1.0, 1.0),
+    ("rest_growth_pe6.5_1_s", -1.0, 0.0),
+];
+
+/// `(name, [(parameter, weight)], expected sum)` of one scaling identity.
+type Identity<'a> = (&'a str, Vec<(&'a str, f64)>, f64);
+
+/// `Σ_p w_p E(key, p)` and the error estimate of the sum, `Σ_p |w_p| err(key, p)`.
+fn weighted(s: &Study, key: &str, w: &[(&str, f64)]) -> (f64, f64) {
+    w.iter()
+        .map(|(p, c)| {
+            let (e, err) = el(s, key, p);
+            (c * e, c.abs() * err)
+        })
         .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
 }
 
+/// The three exact scaling symmetries of the model (docs/model.md; all at
+/// fixed Pe, ρ_g, c_0), each a one-parameter family of parameter sets whose
+/// dynamics are the same up to units:
+/// - **time**: `E, D_c × k` (ξ = Pe D β × k): every force and the diffusion
+///   scale by k, so time runs k× faster: `Σ_{E,D} E_q = -τ_q`;
+/// - **friction**: `η_g, η_f, β, γ, E × k` (ξ × k): every term of the force
+///   balance scales by k, nothing changes: `Σ E_q = 0`;
+/// - **length**: `L × λ, D_c × λ², β, γ × λ^-2` (ξ unchanged): the problem in
+///   `x/L` is the same with lengths × λ: `E_L + 2 E_D - 2 E_β - 2 E_γ = ℓ_q`.
+///
+/// Each holds for the *discrete* problem too (the Chebyshev grid scales with
+/// L, and the period map has a fixed number of steps per period, so the step
+/// scales with the period), up to round-off: the residual of each sum is
+/// the differencing error of the elasticities, bounded by the sum of their
+/// error estimates (Richardson `|D(h) - D(2h)|/3` plus the round-off bound,
+/// `sensitivity::study::accuracy`). Checked for every key number, with that
+/// bound and no slack.
 #[test]
-fn scaling_identities_hold_for_the_elasticities() {
+fn scaling_identities_hold_for_every_key_number() {
     let s = &built().study;
-    // Time scaling (E, D_c) × λ at fixed Pe, β: ξ = Pe D β scales with λ too,
-    // so w, U and c_t all scale with λ: periods, the transition ∝ 1/λ,
-    // speeds and growth rates ∝ λ, amplitudes and Pe_cr unchanged. The
-    // time step stays 0.1 s, so the identity holds up to the discretisation
-    // error (relative period error ~1e-8, fig1's error estimate): far below
-    // the 1e-3 allowed on top of the error estimates.
-    let time = [
-        ("pe_cr_antisymmetric", 0.0),
-        ("pe_cr_symmetric", 0.0),
-        ("onset_period_antisymmetric_s", -1.0),
-        ("onset_period_symmetric_s", -1.0),
-        ("symmetric_period_s", -1.0),
-        ("antisymmetric_growth_1_s", 1.0),
-        ("antisymmetric_period_s", -1.0),
-        ("position_amplitude_um", 0.0),
-        ("max_speed_um_s", 1.0),
-    ];
-    // Not checked: `rest_growth_pe6.5_1_s`. σ_as at Pe 6.5 is small
-    // (6e-4/s) and changes sign within the steps (elasticities ≈ ±20 in E
-    // and D), so the h⁴ terms that Richardson's estimate ignores are not
-    // small; its sum is 0.965 against 1 with estimates of 0.006 each — its
-    // error estimates are too small by about a factor 3 (reported as weak).
-    // Not checked either: `transition_time_s`, which fails the friction
-    // identity (sum -0.46 against 0 with estimates summing to 0.17): the
-    // envelope transition (`sensitivity::measure`) is not smooth enough in
-    // the parameters for h = 0.02–0.04 (its local maxima of |X| can switch),
-    // so its elasticities are not trustworthy beyond their sign (weak).
-    for (key, expected) in time {
-        let (e, err) = sum(s, key, &["E", "D"]);
-        assert!(
-            (e - expected).abs() <= err + 1e-3,
-            "time scaling, {key}: {e} vs {expected} (error estimate {err})"
-        );
+    let mut report = Vec::new();
+    for (key, tau, ell) in DIMENSIONS {
+        let checks: [Identity; 3] = [
+            ("time", vec![("E", 1.0), ("D", 1.0)], -tau),
+            (
+                "friction",
+                vec![
+                    ("eta_g", 1.0),
+                    ("eta_f", 1.0),
+                    ("beta", 1.0),
+                    ("gamma", 1.0),
+                    ("E", 1.0),
+                ],
+                0.0,
+            ),
+            (
+                "length",
+                vec![("L", 1.0), ("D", 2.0), ("beta", -2.0), ("gamma", -2.0)],
+                ell,
+            ),
+        ];
+        for (name, w, expected) in checks {
+            let (e, err) = weighted(s, key, &w);
+            let residual = e - expected;
+            report.push(format!(
+                "{name:8} {key:30} sum {e:+.9} expected {expected:+} residual {residual:+.2e} bound {err:.2e}"
+            ));
+            assert!(
+                residual.abs() <= err,
+                "{name} scaling, {key}: {e} vs {expected} (error estimate {err})"
+            );
+        }
     }
-    // Friction scaling (η_g, η_f, β, γ, E) × λ at fixed Pe, D: ξ scales with
-    // λ and every term of the force balance with it: nothing changes (the
-    // identity is exact in the discrete model too, up to round-off).
-    for (key, _) in time {
-        let (e, err) = sum(s, key, &["eta_g", "eta_f", "beta", "gamma", "E"]);
-        assert!(
-            e.abs() <= err + 1e-3,
-            "friction scaling, {key}: {e} (error estimate {err})"
-        );
-    }
-    // Pe_cr in nominal units under a factor on Pe: exactly -1 (the
-    // bisection tolerance 1e-9 in Pe gives ~1e-7 in the difference quotient).
+    // Pe_cr in nominal units under a factor on Pe: exactly -1.
     for key in ["pe_cr_antisymmetric", "pe_cr_symmetric"] {
         let (e, err) = el(s, key, "Pe");
-        assert!((e + 1.0).abs() <= err + 1e-6, "{key}/Pe: {e}");
+        report.push(format!(
+            "Pe       {key:30} {e:+.9} expected -1 residual {:+.2e} bound {err:.2e}",
+            e + 1.0
+        ));
+        assert!((e + 1.0).abs() <= err, "{key}/Pe: {e}");
     }
+    eprintln!("{}", report.join("\n"));
 }
 
 #[test]
-fn base_numbers_are_fig1_measurements() {
+fn base_numbers_agree_with_the_simulation_and_linear_stability() {
     let s = &built().study;
     let b = |k: &str| s.base[k].unwrap();
     // Linear stability: the same problem as fig1's critical_pe (tolerance 1e-6 there).
@@ -140,18 +172,32 @@ fn base_numbers_are_fig1_measurements() {
         let c = solver::stability::critical_pe(&p, sym, 0.0, 40.0, 0.5, 1e-7).unwrap();
         assert!((b(&format!("pe_cr_{key}")) - c.pe_cr.unwrap()).abs() < 2e-7);
     }
-    // The symmetric period of the symmetric-orbit run is the orbit's period;
-    // the run is refused unless its two halves agree to 1e-3 relative.
-    let ts = b("symmetric_period_s");
-    assert!(ts > 20.0 && ts < 30.0, "{ts}");
-    // σ_as > 0 at Pe 6 (ours moves) and its own error estimate is small.
+    // The orbit numbers against Fig. 1's protocol run (sbdf4, dt 0.1 s,
+    // samples every 0.5 s). The run is accepted only when the amplitude of
+    // the two halves of its saturated window agree to 1e-3 relative, so
+    // amplitude and v_drop can differ from the orbit's by that much; its
+    // period (crossings over 2000 s) carries the schemes' difference, ars443
+    // at dt 0.05 s against sbdf4 at 0.1 s (both third order or better; the
+    // orbit's period moves by 1.8e-5 s under dt halving): 1e-5 relative
+    // allows 50× that.
+    let sim = &s.simulated;
+    for (key, tol) in [
+        ("antisymmetric_period_s", 1e-5),
+        ("position_amplitude_um", 1e-3),
+        ("max_speed_um_s", 1e-3),
+    ] {
+        let (o, m) = (b(key), sim[key]);
+        assert!(
+            ((o - m) / o).abs() <= tol,
+            "{key}: orbit {o} vs simulation {m}"
+        );
+    }
+    // The predicted transition equals the measured one at the base (the
+    // offset is fixed there) and the growth term dominates it.
+    let t = b("transition_time_s");
+    assert!((t - sim["transition_time_s"]).abs() <= 1e-9 * t);
     let g = b("antisymmetric_growth_1_s");
-    assert!(g > 0.0 && b("symmetric_growth_error_1_s") < 0.05 * g);
-    // A loose consistency check between the two runs: t_tr · σ_as is about
-    // the number of e-foldings of the antisymmetric part from the seed 1e-6
-    // to half the saturated amplitude (O(10) µm): between 5 and 25.
-    let ef = b("transition_time_s") * g;
-    assert!(ef > 5.0 && ef < 25.0, "{ef}");
+    assert!(g > 0.0 && (1e6f64.ln() / g) > 0.5 * t);
 }
 
 #[test]
@@ -191,73 +237,9 @@ fn parquet_columns_are_documented_and_images_exist() {
     }
 }
 
-/// Round to a step of the error estimate's order (at least `min_step`).
-fn r(v: Option<f64>, step: f64) -> String {
-    match v {
-        Some(v) => {
-            let digits = (-step.log10().floor()).max(0.0) as usize;
-            // `+ 0.0` maps a rounded −0 to +0: the sign of a value that
-            // rounds to zero is round-off, not a number to snapshot.
-            format!("{:.*}", digits, (v / step).round() * step + 0.0)
-        }
-        None => "none".into(),
-    }
-}
-
 #[test]
-fn snapshot_of_the_key_numbers() {
+fn key_numbers_match_their_expected_values() {
     let s = &built().study;
-    let mut text = String::new();
-    // Base: stability to 1e-4, periods to 0.01 s, σ to 1e-5/s, transition to 1 s.
-    for (k, step) in [
-        ("pe_cr_antisymmetric", 1e-4),
-        ("pe_cr_symmetric", 1e-4),
-        ("onset_period_antisymmetric_s", 1e-2),
-        ("onset_period_symmetric_s", 1e-2),
-        ("symmetric_period_s", 1e-2),
-        ("antisymmetric_growth_1_s", 1e-5),
-        ("transition_time_s", 1.0),
-        ("antisymmetric_period_s", 1e-2),
-        ("position_amplitude_um", 1e-2),
-        ("max_speed_um_s", 1e-3),
-        ("rest_growth_pe6.5_1_s", 1e-5),
-    ] {
-        text.push_str(&format!("{k}: {}\n", r(s.base[k], step)));
-    }
-    // Elasticities rounded to 0.05 (coarser than every error estimate
-    // accepted by the figure's '?' mark, 10 %).
-    for e in &s.elasticities {
-        text.push_str(&format!(
-            "E[{} / {}]: {}\n",
-            e.key,
-            e.parameter,
-            r(e.elasticity, 0.05)
-        ));
-    }
-    // Fixes: factor to 0.01 and the claims fixed and broken.
-    for h in &s.roots {
-        text.push_str(&format!(
-            "fix {} by {}: {} ({}) fixes [{}] breaks [{}] unmeasured [{}]\n",
-            h.claim,
-            h.parameter,
-            r(h.factor, 0.01),
-            h.status,
-            h.fixes.join(" "),
-            h.breaks.join(" "),
-            h.unmeasured.join(" ")
-        ));
-    }
-    for v in &s.variants {
-        text.push_str(&format!(
-            "variant {}: Pe_cr {} T_s {} T_as {} amp {} fixes [{}] breaks [{}]\n",
-            v.parameter,
-            r(v.numbers["pe_cr_antisymmetric"], 1e-3),
-            r(v.numbers["symmetric_period_s"], 0.1),
-            r(v.numbers["antisymmetric_period_s"], 0.1),
-            r(v.numbers["position_amplitude_um"], 0.1),
-            v.fixes.join(" "),
-            v.breaks.join(" ")
-        ));
-    }
-    insta::assert_snapshot!("sensitivity_key_numbers", text);
+    let n = porodrop_tests::assert_numbers("sensitivity", &sensitivity::guarded_numbers(s));
+    assert!(n > 100, "{n}");
 }

@@ -18,12 +18,13 @@
 pub mod draw;
 pub mod keys;
 pub mod measure;
+pub mod orbits;
 pub mod study;
 pub mod tables;
 
 use super::common::*;
 use super::report::{load_claims, Claim};
-use keys::{Hypothesis, KeyNumbers, KeySource, Param, Part, SimulationSource, KEYS};
+use keys::{Hypothesis, KeyNumbers, OrbitSource, Param, Part, KEYS};
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -47,13 +48,11 @@ pub struct StudyOptions {
     pub factor_range: [f64; 2],
     /// Nominal Pe of the rest claim (paper: 6.5).
     pub rest_pe: f64,
-    /// Arnoldi steps of the antisymmetric Floquet multiplier (≥ 4).
-    pub arnoldi_steps: usize,
-    /// End of the symmetric-orbit runs (s).
-    pub symmetric_t_end_s: f64,
-    /// Measurement window of the symmetric-orbit runs (s).
-    pub symmetric_window_s: [f64; 2],
-    /// Saturated window at the end of the orbit runs (s).
+    /// Target step of the periodic-orbit solver (s): the base orbits take
+    /// `n = ceil(T / orbit_dt_s)` (even) ars443 steps per period, and every
+    /// neighbouring orbit the same `n`.
+    pub orbit_dt_s: f64,
+    /// Saturated window at the end of Fig. 1's protocol run (s).
     pub saturated_window_s: f64,
 }
 
@@ -81,12 +80,8 @@ pub struct StudySpec {
     pub factor_range: [f64; 2],
     /// See [`StudyOptions::rest_pe`].
     pub rest_pe: f64,
-    /// See [`StudyOptions::arnoldi_steps`].
-    pub arnoldi_steps: usize,
-    /// See [`StudyOptions::symmetric_t_end_s`].
-    pub symmetric_t_end_s: f64,
-    /// See [`StudyOptions::symmetric_window_s`].
-    pub symmetric_window_s: [f64; 2],
+    /// See [`StudyOptions::orbit_dt_s`].
+    pub orbit_dt_s: f64,
     /// See [`StudyOptions::saturated_window_s`].
     pub saturated_window_s: f64,
 }
@@ -111,11 +106,15 @@ impl StudySpec {
         if !(lo > 0.0 && lo < 1.0 && hi > 1.0 && hi.is_finite()) {
             return bad("factor_range", "must be [lo, hi] with 0 < lo < 1 < hi");
         }
-        let [wa, wb] = o.symmetric_window_s;
-        if !(wa >= 0.0 && wb > wa && wb <= o.symmetric_t_end_s) {
+        if !(o.orbit_dt_s > 0.0 && o.orbit_dt_s <= 0.1) {
+            return bad("orbit_dt_s", "must lie in (0, 0.1] s");
+        }
+        if !(f.initial.antisymmetric_amplitude > 0.0
+            && f.initial.antisymmetric_amplitude.is_finite())
+        {
             return bad(
-                "symmetric_window_s",
-                "must be [a, b] with 0 <= a < b <= symmetric_t_end_s",
+                "initial.antisymmetric_amplitude",
+                "must be positive (the transition's seed)",
             );
         }
         if !(o.saturated_window_s > 0.0 && o.saturated_window_s < f.run.t_end_s) {
@@ -124,9 +123,6 @@ impl StudySpec {
         if !(o.rest_pe > 0.0 && o.rest_pe.is_finite()) {
             return bad("rest_pe", "must be positive");
         }
-        if !(4..=40).contains(&o.arnoldi_steps) {
-            return bad("arnoldi_steps", "must lie in 4..=40");
-        }
         Ok(StudySpec {
             params: f.params,
             initial: f.initial,
@@ -134,9 +130,7 @@ impl StudySpec {
             log_step: o.log_step,
             factor_range: o.factor_range,
             rest_pe: o.rest_pe,
-            arnoldi_steps: o.arnoldi_steps,
-            symmetric_t_end_s: o.symmetric_t_end_s,
-            symmetric_window_s: o.symmetric_window_s,
+            orbit_dt_s: o.orbit_dt_s,
             saturated_window_s: o.saturated_window_s,
         })
     }
@@ -160,9 +154,7 @@ impl StudySpec {
                 log_step: self.log_step,
                 factor_range: self.factor_range,
                 rest_pe: self.rest_pe,
-                arnoldi_steps: self.arnoldi_steps,
-                symmetric_t_end_s: self.symmetric_t_end_s,
-                symmetric_window_s: self.symmetric_window_s,
+                orbit_dt_s: self.orbit_dt_s,
                 saturated_window_s: self.saturated_window_s,
             },
         };
@@ -247,6 +239,15 @@ pub struct Study {
     pub roots: Vec<HypothesisRow>,
     /// Model variants at the nominal parameters.
     pub variants: Vec<HypothesisRow>,
+    /// Fig. 1's protocol run at the nominal parameters (the one simulation):
+    /// `transition_time_s`, `antisymmetric_period_s`, `position_amplitude_um`,
+    /// `max_speed_um_s`.
+    pub simulated: BTreeMap<String, f64>,
+    /// Offset `n_*` of the predicted transition time (symmetric periods).
+    pub transition_offset_periods: f64,
+    /// Wall time per phase (s) and the period maps spent by the end of it
+    /// `[symmetric plain, symmetric tangent, antisymmetric plain, antisymmetric tangent]`.
+    pub phases: Vec<(String, f64, [usize; 4])>,
     /// Wall time of the computation (s).
     pub wall_s: f64,
 }
@@ -288,27 +289,28 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
         .num_threads(jobs.max(1))
         .build()
         .map_err(|e| FigError::Other(format!("thread pool: {e}")))?;
-    let src = SimulationSource { spec: spec.clone() };
     pool.install(|| {
+        let src = OrbitSource::new(spec)?;
         let base = study::evaluate_all(&src, &[Hypothesis::BASE], &Part::ALL)[0];
         let [_, _, _, base_rep] = classify(claims, &[], &base);
+        let mut phases = Vec::new();
+        let mut mark = |name: &str, t: &mut Instant| {
+            let m = orbits::MAPS
+                .each_ref()
+                .map(|a| a.load(std::sync::atomic::Ordering::Relaxed));
+            phases.push((name.to_string(), t.elapsed().as_secs_f64(), m));
+            *t = Instant::now();
+        };
+        let mut t = Instant::now();
+        mark("base orbits", &mut t);
         let el = study::elasticities(&src, &base, spec.log_step);
+        mark("elasticities", &mut t);
         let roots = study::roots(&src, claims, &base, &el, spec.factor_range);
-        let found: Vec<Hypothesis> = roots
-            .iter()
-            .filter(|r| r.factor.is_finite())
-            .map(study::root_hypothesis)
-            .collect();
-        let at_roots = study::evaluate_all(&src, &found, &Part::ALL);
-        let mut it = at_roots.iter();
+        mark("roots", &mut t);
         let root_rows = roots
             .iter()
             .map(|r| {
-                let k = if r.factor.is_finite() {
-                    it.next().copied()
-                } else {
-                    None
-                };
+                let k = r.numbers;
                 let [fixes, breaks, unmeasured, reproduced] = k
                     .map(|k| classify(claims, &base_rep, &k))
                     .unwrap_or_default();
@@ -328,6 +330,8 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
             .collect();
         let vh = study::variant_hypotheses();
         let vk = study::evaluate_all(&src, &vh, &Part::ALL);
+        mark("variants", &mut t);
+        phases[0].1 = src.setup_s;
         let variants = vh
             .iter()
             .zip(&vk)
@@ -364,6 +368,17 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
                 .collect(),
             roots: root_rows,
             variants,
+            simulated: [
+                ("transition_time_s", src.measured_transition_s),
+                ("antisymmetric_period_s", src.simulated.0),
+                ("position_amplitude_um", src.simulated.1),
+                ("max_speed_um_s", src.simulated.2),
+            ]
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect(),
+            transition_offset_periods: src.offset_periods,
+            phases,
             wall_s: start.elapsed().as_secs_f64(),
         })
     })
@@ -372,7 +387,7 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
 /// Cache key of the study (see the module doc).
 pub fn cache_key(spec: &StudySpec, claims_text: &str) -> String {
     let mut h = Sha256::new();
-    h.update(b"porodrop sensitivity study v1\n");
+    h.update(b"porodrop sensitivity study v2 (orbits)\n");
     h.update(
         format!(
             "solver {} revision {}\n",
@@ -532,6 +547,17 @@ pub fn summary(s: &Study, hit: bool) -> BTreeMap<String, serde_json::Value> {
         serde_json::json!(single_fix),
     );
     m.insert("compute_wall_s".into(), serde_json::json!(s.wall_s));
+    m.insert("simulated".into(), serde_json::json!(s.simulated));
+    m.insert(
+        "transition_offset_periods".into(),
+        serde_json::json!(s.transition_offset_periods),
+    );
+    let ph: serde_json::Map<String, serde_json::Value> = s
+        .phases
+        .iter()
+        .map(|(n, t, m)| (n.clone(), serde_json::json!({"wall_s": t, "maps": m})))
+        .collect();
+    m.insert("phases".into(), serde_json::Value::Object(ph));
     m.insert("cache_hit".into(), serde_json::json!(hit));
     m
 }
@@ -552,6 +578,36 @@ pub fn flat_numbers(s: &Study) -> BTreeMap<String, f64> {
         ] {
             if let Some(Some(v)) = r.numbers.get(key) {
                 out.insert(format!("variant.{}.{key}", r.parameter), *v);
+            }
+        }
+    }
+    out
+}
+
+/// Every number `tests/expected/sensitivity.toml` guards: the base key
+/// numbers, `E.<key>.<parameter>` (elasticities), `fix.<claim>.<parameter>`
+/// (factors found), `variant.<name>.<key>` (every finite key number).
+pub fn guarded_numbers(s: &Study) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    for (k, v) in &s.base {
+        if let Some(v) = v {
+            out.insert(k.clone(), *v);
+        }
+    }
+    for e in &s.elasticities {
+        if let Some(v) = e.elasticity {
+            out.insert(format!("E.{}.{}", e.key, e.parameter), v);
+        }
+    }
+    for r in &s.roots {
+        if let Some(f) = r.factor {
+            out.insert(format!("fix.{}.{}", r.claim, r.parameter), f);
+        }
+    }
+    for r in &s.variants {
+        for (k, v) in &r.numbers {
+            if let Some(v) = v {
+                out.insert(format!("variant.{}.{k}", r.parameter), *v);
             }
         }
     }
@@ -599,9 +655,4 @@ pub fn param_names() -> Vec<&'static str> {
 /// Key numbers of a stored row (for tests and the figure).
 pub fn row_key_numbers(n: &Numbers) -> KeyNumbers {
     key_numbers_of(n)
-}
-
-/// The source used by the target (for tests: key numbers of one hypothesis).
-pub fn source(spec: &StudySpec) -> impl KeySource {
-    SimulationSource { spec: spec.clone() }
 }

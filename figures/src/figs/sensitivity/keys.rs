@@ -1,5 +1,5 @@
 //! The key numbers of one parameter set ("hypothesis"), from linear
-//! stability and from short simulations.
+//! stability and from periodic orbits.
 //!
 //! A [`Hypothesis`] is a model variant plus a factor on one Appendix C
 //! parameter, applied *everywhere the paper states that parameter*: the
@@ -9,14 +9,23 @@
 //! factor `f` on Pe divides them by `f` (the paper's Pe labels would be `1/f`
 //! of ours).
 //!
-//! [`KeySource`] is the seam where a periodic-orbit solver (shooting,
-//! Floquet multipliers) can replace the simulation estimates: everything
-//! downstream (elasticities, roots, tables) only calls
-//! [`KeySource::key_numbers`].
+//! [`OrbitSource`] holds the base orbits (from [`solver::orbit::solve`]) and
+//! finds a hypothesis's orbits by Newton from them ([`super::orbits`]);
+//! [`Path`] continues them along one parameter (elasticities and root
+//! searches). Orbit numbers: `T_s` and `σ_as` of the symmetric orbit at
+//! Pe 6, `σ_as` of the symmetric orbit at Pe 6.5, and `T_as`, the position
+//! amplitude and `v_drop = max |U(0, t)|` of the antisymmetric orbit at
+//! Pe 6; the transition time is predicted from `T_s` and `σ_as`
+//! ([`OrbitSource::transition_time`]).
 
-use super::measure::{growth_on_symmetric_orbit, orbit_numbers, OrbitNumbers};
+use super::measure::orbit_numbers;
+use super::orbits::{Point, Tracker};
 use super::StudySpec;
+use crate::figs::common::FigError;
+use rayon::prelude::*;
 use solver::model::Model;
+use solver::orbit::shooting::ShootingOptions;
+use solver::orbit::{guess, solve, Branch};
 use solver::params::Params;
 use solver::stability::{leading, modes, Symmetry};
 use solver::variant::Variant;
@@ -136,11 +145,13 @@ impl Hypothesis {
 pub enum Part {
     /// `Pe_cr` and onset periods of both classes at γ = 1e-5 (eigenvalues only).
     Stability,
-    /// `T_s` and the antisymmetric growth exponent on the symmetric orbit (Pe 6).
+    /// `T_s`, `σ_as` and the predicted transition time (symmetric orbit, Pe 6).
     Symmetric,
-    /// The growth exponent on the symmetric orbit at the rest claim's Pe 6.5.
+    /// `T_s` alone (the symmetric orbit without its multipliers: cheaper).
+    SymmetricPeriod,
+    /// `σ_as` of the symmetric orbit at the rest claim's Pe 6.5.
     Rest,
-    /// Fig. 1's protocol run: transition, `T_as`, amplitude, `v_drop`.
+    /// `T_as`, amplitude and `v_drop` of the antisymmetric orbit (Pe 6).
     Orbit,
     /// The Fig. 3 statements checked by linear stability (γ 5e-4, 1e-2).
     Fig3,
@@ -158,7 +169,7 @@ impl Part {
 }
 
 /// Names of the key numbers, in table order.
-pub const KEYS: [&str; 15] = [
+pub const KEYS: [&str; 13] = [
     "pe_cr_antisymmetric",
     "pe_cr_symmetric",
     "onset_period_antisymmetric_s",
@@ -172,12 +183,10 @@ pub const KEYS: [&str; 15] = [
     "rest_growth_pe6.5_1_s",
     "max_growth_pe6.5_gamma_5e-4_1_s",
     "max_growth_gamma_1e-2_1_s",
-    "symmetric_growth_error_1_s",
-    "rest_growth_error_1_s",
 ];
 
-/// The key numbers of one hypothesis (`NaN` where not computed or not
-/// measurable; see [`super::measure`] for when a measurement is refused).
+/// The key numbers of one hypothesis (`NaN` where not computed or where
+/// no orbit was found).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KeyNumbers {
     /// Values in the order of [`KEYS`].
@@ -199,24 +208,440 @@ impl KeyNumbers {
             .map_or(f64::NAN, |i| self.values[i])
     }
 
-    fn set(&mut self, key: &str, v: f64) {
+    /// Set `key` (ignored if unknown).
+    pub fn set(&mut self, key: &str, v: f64) {
         if let Some(i) = KEYS.iter().position(|k| *k == key) {
             self.values[i] = v;
         }
     }
 }
 
-/// Where key numbers come from; a periodic-orbit solver can implement this.
-pub trait KeySource: Sync {
-    /// The key numbers of `h`, only the groups in `parts`.
-    fn key_numbers(&self, h: &Hypothesis, parts: &[Part]) -> KeyNumbers;
+/// The three orbits of a hypothesis, in [`Orbits::NAMES`] order.
+pub type Orbits = [Option<Point>; 3];
+
+/// Which orbit: the symmetric one at Pe 6, at the rest claim's Pe 6.5, the antisymmetric one at Pe 6.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Which {
+    /// Symmetric orbit at the nominal Pe (T_s, σ_as, transition).
+    Symmetric,
+    /// Symmetric orbit at `rest_pe` (σ_as there).
+    Rest,
+    /// Antisymmetric orbit at the nominal Pe (T_as, amplitude, v_drop).
+    Antisymmetric,
 }
 
-/// Key numbers from linear stability and short simulations.
-#[derive(Debug, Clone)]
-pub struct SimulationSource {
+impl Which {
+    /// All three, in [`Orbits`] order.
+    pub const ALL: [Which; 3] = [Which::Symmetric, Which::Rest, Which::Antisymmetric];
+
+    /// Whether `parts` ask for this orbit.
+    fn wanted(self, parts: &[Part]) -> bool {
+        match self {
+            Which::Symmetric => {
+                parts.contains(&Part::Symmetric) || parts.contains(&Part::SymmetricPeriod)
+            }
+            Which::Rest => parts.contains(&Part::Rest),
+            Which::Antisymmetric => parts.contains(&Part::Orbit),
+        }
+    }
+}
+
+/// The base orbits and the transition model (see the module doc of
+/// [`super::orbits`] and [`OrbitSource::transition_time`]).
+pub struct OrbitSource {
     /// Nominal parameters and protocols.
     pub spec: StudySpec,
+    trackers: [Tracker; 3],
+    /// The transition's offset `t_* / T_s` (symmetric periods), from the base.
+    pub offset_periods: f64,
+    /// The base transition time measured on Fig. 1's protocol run (s).
+    pub measured_transition_s: f64,
+    /// The measured base orbit numbers of Fig. 1's protocol run (for the
+    /// consistency test): `(T_as, amplitude, v_drop)`.
+    pub simulated: (f64, f64, f64),
+    /// Time spent on the base (s).
+    pub setup_s: f64,
+}
+
+impl OrbitSource {
+    /// Solve the base orbits with [`solver::orbit::solve`] (from simulated
+    /// guesses), assemble their Jacobians, and fix the transition offset
+    /// from one run of Fig. 1's protocol.
+    pub fn new(spec: &StudySpec) -> Result<Self, FigError> {
+        let start = std::time::Instant::now();
+        let s = spec;
+        let opts = ShootingOptions {
+            dt_s: s.orbit_dt_s,
+            ..ShootingOptions::default()
+        };
+        let jobs: Vec<(Which, f64, Branch)> = vec![
+            (Which::Symmetric, s.params.pe, Branch::Symmetric),
+            (Which::Rest, s.rest_pe, Branch::Symmetric),
+            (Which::Antisymmetric, s.params.pe, Branch::Antisymmetric),
+        ];
+        let solved: Vec<Result<Tracker, FigError>> = jobs
+            .par_iter()
+            .map(|&(w, pe, br)| {
+                let p = Hypothesis::BASE.params(&s.params, pe, s.params.gamma);
+                let model = Model::new(p)?;
+                let g = guess::from_simulation(&model, br, s.orbit_dt_s, 20000.0)?;
+                let o = solve(&model, br, &g.x, g.period_s, &opts)?;
+                let _ = w;
+                Ok(Tracker::new(
+                    &model,
+                    br == Branch::Symmetric,
+                    Point {
+                        x: o.x0.clone(),
+                        period_s: o.period_s,
+                    },
+                    o.steps,
+                )?)
+            })
+            .collect();
+        let mut it = solved.into_iter();
+        let trackers = [
+            it.next().unwrap()?,
+            it.next().unwrap()?,
+            it.next().unwrap()?,
+        ];
+        let p = Hypothesis::BASE.params(&s.params, s.params.pe, s.params.gamma);
+        let sim = orbit_numbers(&p, s).ok_or_else(|| {
+            FigError::Other("sensitivity: Fig. 1's protocol run did not saturate".into())
+        })?;
+        let mut src = OrbitSource {
+            spec: s.clone(),
+            trackers,
+            offset_periods: 0.0,
+            measured_transition_s: sim.transition_time_s,
+            simulated: (
+                sim.antisymmetric_period_s,
+                sim.position_amplitude_um,
+                sim.max_speed_um_s,
+            ),
+            setup_s: 0.0,
+        };
+        let model = Model::new(p)?;
+        let base = src.trackers[0].base.clone();
+        let n = src.trackers[0].converge(&model, &base, true)?;
+        let sigma = n.growth_1_s.unwrap_or(f64::NAN);
+        src.offset_periods = (sim.transition_time_s - src.log_seed() / sigma) / n.point.period_s;
+        src.setup_s = start.elapsed().as_secs_f64();
+        Ok(src)
+    }
+
+    /// `ln(1 / A_0)` of the scene's antisymmetric seed `A_0`.
+    fn log_seed(&self) -> f64 {
+        (1.0 / self.spec.initial.antisymmetric_amplitude).ln()
+    }
+
+    /// The predicted transition time `t_tr = n_* T_s + ln(1/A_0) / σ_as`
+    /// (`NaN` unless `σ_as > 0`): the seed grows at the orbit's Floquet
+    /// exponent (as the `transition` target shows: slope 163.8 s per e-fold
+    /// predicted, 163.7 s simulated), and the offset — the approach to the
+    /// symmetric orbit, the projection of the seed on the Floquet mode and
+    /// the saturation — is taken as a fixed number `n_*` of symmetric
+    /// periods, measured once at the base (so the prediction equals the
+    /// measured base transition and scales as a time). The offset's own
+    /// parameter dependence beyond `T_s` is neglected: a model assumption,
+    /// not a differencing error.
+    pub fn transition_time(&self, period_s: f64, sigma: f64) -> f64 {
+        if sigma > 0.0 {
+            self.offset_periods * period_s + self.log_seed() / sigma
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// The base orbit of `w`.
+    pub fn base(&self, w: Which) -> &Point {
+        &self.trackers[w as usize].base
+    }
+
+    /// The nominal Pe of the orbit `w`.
+    fn pe_of(&self, w: Which) -> f64 {
+        match w {
+            Which::Rest => self.spec.rest_pe,
+            _ => self.spec.params.pe,
+        }
+    }
+
+    /// The orbit `w` of `h` from `guess` (with `σ_as` if `growth`).
+    pub fn orbit(
+        &self,
+        h: &Hypothesis,
+        w: Which,
+        guess: &Point,
+        growth: bool,
+    ) -> Result<super::orbits::Numbers, FigError> {
+        let p = h.params(&self.spec.params, self.pe_of(w), self.spec.params.gamma);
+        let model = Model::new(p)?;
+        Ok(self.trackers[w as usize].converge(&model, guess, growth)?)
+    }
+
+    /// The orbit `w` of `h` by [`solver::orbit::solve`] from a simulated guess.
+    fn solved_guess(&self, h: &Hypothesis, w: Which) -> Option<Point> {
+        let s = &self.spec;
+        let p = h.params(&s.params, self.pe_of(w), s.params.gamma);
+        let model = Model::new(p).ok()?;
+        let br = if w == Which::Antisymmetric {
+            Branch::Antisymmetric
+        } else {
+            Branch::Symmetric
+        };
+        let g = guess::from_simulation(&model, br, s.orbit_dt_s, 20000.0).ok()?;
+        let opts = ShootingOptions {
+            dt_s: s.orbit_dt_s,
+            ..ShootingOptions::default()
+        };
+        let o = solve(&model, br, &g.x, g.period_s, &opts).ok()?;
+        Some(Point {
+            x: o.x0,
+            period_s: o.period_s,
+        })
+    }
+
+    /// The base orbit `w` as a guess for `h`: `u` scaled by a factor on `L`
+    /// (the grid scales with `L`).
+    pub fn scaled_guess(&self, h: &Hypothesis, w: Which) -> Point {
+        let mut g = self.base(w).clone();
+        if let Some((Param::L, f)) = h.scale {
+            let n = g.x.len() / 2;
+            g.x[..n].iter_mut().for_each(|u| *u *= f);
+        }
+        g
+    }
+
+    /// Key numbers of `h` in `parts`, the orbits from `guesses` (`None`:
+    /// the scaled base orbit); returns the orbits found. An orbit is not
+    /// sought when the stability part says its class is stable at its Pe
+    /// (supercritical Hopf points: no orbit nearby).
+    pub fn key_numbers_from(
+        &self,
+        h: &Hypothesis,
+        parts: &[Part],
+        guesses: &Orbits,
+    ) -> (KeyNumbers, Orbits) {
+        let s = &self.spec;
+        let mut k = KeyNumbers::empty();
+        let mut found: Orbits = [None, None, None];
+        if parts.contains(&Part::Stability) {
+            stability(s, h, &mut k);
+        }
+        if parts.contains(&Part::Fig3) {
+            fig3(s, h, &mut k);
+        }
+        for w in Which::ALL {
+            if !w.wanted(parts) {
+                continue;
+            }
+            // σ_as (a tangent-block map) unless only T_s is asked for.
+            let growth = match w {
+                Which::Symmetric => parts.contains(&Part::Symmetric),
+                Which::Rest => true,
+                Which::Antisymmetric => false,
+            };
+            let pe_cr = k.get(match w {
+                Which::Antisymmetric => "pe_cr_antisymmetric",
+                _ => "pe_cr_symmetric",
+            });
+            if pe_cr.is_finite() && self.pe_of(w) <= pe_cr || pe_cr == f64::INFINITY {
+                continue;
+            }
+            let g = guesses[w as usize]
+                .clone()
+                .unwrap_or_else(|| self.scaled_guess(h, w));
+            let o = match self.orbit(h, w, &g, growth) {
+                Ok(o) => o,
+                // A model variant can be far from the base: its orbit from
+                // the solver's own simulated guess and shooting, then the
+                // tracker's map (base steps per period) from there.
+                Err(_) if h.variant != Variant::Paper => match self.solved_guess(h, w) {
+                    Some(g2) => match self.orbit(h, w, &g2, growth) {
+                        Ok(o) => o,
+                        Err(_) => continue,
+                    },
+                    None => continue,
+                },
+                Err(_) => continue,
+            };
+            match w {
+                Which::Symmetric => {
+                    k.set("symmetric_period_s", o.point.period_s);
+                    if let Some(sg) = o.growth_1_s {
+                        k.set("antisymmetric_growth_1_s", sg);
+                        k.set(
+                            "transition_time_s",
+                            self.transition_time(o.point.period_s, sg),
+                        );
+                    }
+                }
+                Which::Rest => k.set("rest_growth_pe6.5_1_s", o.growth_1_s.unwrap_or(f64::NAN)),
+                Which::Antisymmetric => {
+                    k.set("antisymmetric_period_s", o.point.period_s);
+                    k.set("position_amplitude_um", o.position_amplitude_um);
+                    k.set("max_speed_um_s", o.max_speed_um_s);
+                }
+            }
+            found[w as usize] = Some(o.point);
+        }
+        (k, found)
+    }
+}
+
+/// A path of hypotheses `param × e^x` (one variant) along which orbits are
+/// continued: each new point's guess is the linear inter-/extrapolation in
+/// `x` from the two nearest points already converged (the base at `x = 0`
+/// first); when Newton fails from there, the points 1/2 (then 1/4, 2/4,
+/// 3/4) of the way from the nearest converged point are solved first.
+pub struct Path<'s> {
+    src: &'s OrbitSource,
+    param: Param,
+    known: Vec<(f64, Orbits)>,
+}
+
+impl<'s> Path<'s> {
+    /// The path of `param` from the base.
+    pub fn new(src: &'s OrbitSource, param: Param) -> Self {
+        let base = Which::ALL.map(|w| Some(src.base(w).clone()));
+        Path {
+            src,
+            param,
+            known: vec![(0.0, base)],
+        }
+    }
+
+    fn guess(&self, w: Which, x: f64) -> Option<Point> {
+        let mut pts: Vec<(f64, &Point)> = self
+            .known
+            .iter()
+            .filter_map(|(xk, o)| o[w as usize].as_ref().map(|p| (*xk, p)))
+            .collect();
+        pts.sort_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()));
+        match pts.as_slice() {
+            [] => None,
+            [(_, p)] => Some((*p).clone()),
+            [(x1, p1), (x0, p0), ..] => Some(p1.towards(p0, (x - x1) / (x0 - x1))),
+        }
+    }
+
+    /// Key numbers at `x = ln f` in `parts` (orbits continued along the path).
+    pub fn eval(&mut self, x: f64, parts: &[Part]) -> KeyNumbers {
+        let h = Hypothesis::scaled(self.param, x.exp());
+        let mut guesses: Orbits = [None, None, None];
+        for w in Which::ALL {
+            if w.wanted(parts) {
+                guesses[w as usize] = self.guess(w, x);
+            }
+        }
+        let (mut k, mut found) = self.src.key_numbers_from(&h, parts, &guesses);
+        // Retry each missing orbit through midpoints towards the nearest known point.
+        for w in Which::ALL {
+            if !w.wanted(parts) || found[w as usize].is_some() {
+                continue;
+            }
+            let Some(&(xn, _)) = self
+                .known
+                .iter()
+                .filter(|(_, o)| o[w as usize].is_some())
+                .min_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()))
+            else {
+                continue;
+            };
+            let stab_says_none = {
+                let key = if w == Which::Antisymmetric {
+                    "pe_cr_antisymmetric"
+                } else {
+                    "pe_cr_symmetric"
+                };
+                let v = k.get(key);
+                v == f64::INFINITY || (v.is_finite() && self.src.pe_of(w) <= v)
+            };
+            if stab_says_none {
+                continue;
+            }
+            let mut ok = false;
+            for depth in 1..=2 {
+                let steps = 1usize << depth;
+                let mut all = true;
+                for i in 1..steps {
+                    let xi = xn + (x - xn) * i as f64 / steps as f64;
+                    let hi = Hypothesis::scaled(self.param, xi.exp());
+                    let Some(g) = self.guess(w, xi) else {
+                        all = false;
+                        break;
+                    };
+                    match self.src.orbit(&hi, w, &g, false) {
+                        Ok(o) => {
+                            let mut orb: Orbits = [None, None, None];
+                            orb[w as usize] = Some(o.point);
+                            self.known.push((xi, orb));
+                        }
+                        Err(_) => {
+                            all = false;
+                            break;
+                        }
+                    }
+                }
+                if all {
+                    let mut g: Orbits = [None, None, None];
+                    g[w as usize] = self.guess(w, x);
+                    let own = match w {
+                        Which::Symmetric if parts.contains(&Part::Symmetric) => Part::Symmetric,
+                        Which::Symmetric => Part::SymmetricPeriod,
+                        Which::Rest => Part::Rest,
+                        Which::Antisymmetric => Part::Orbit,
+                    };
+                    let (k2, f2) = self.src.key_numbers_from(&h, &[own], &g);
+                    if f2[w as usize].is_some() {
+                        for (i, key) in KEYS.iter().enumerate() {
+                            if k2.values[i].is_finite() {
+                                k.set(key, k2.values[i]);
+                            }
+                        }
+                        found[w as usize] = f2[w as usize].clone();
+                        ok = true;
+                        break;
+                    }
+                }
+            }
+            let _ = ok;
+        }
+        self.known.push((x, found));
+        k
+    }
+}
+
+fn stability(s: &StudySpec, h: &Hypothesis, k: &mut KeyNumbers) {
+    for (sym, name) in [
+        (Symmetry::Antisymmetric, "antisymmetric"),
+        (Symmetry::Symmetric, "symmetric"),
+    ] {
+        let (pe, per) = pe_critical(h, &s.params, s.params.gamma, sym, 0.5, 40.0, 1e-9);
+        k.set(&format!("pe_cr_{name}"), pe);
+        k.set(&format!("onset_period_{name}_s"), per);
+    }
+}
+
+fn fig3(s: &StudySpec, h: &Hypothesis, k: &mut KeyNumbers) {
+    let p = h.params(&s.params, s.rest_pe, 5e-4);
+    k.set("max_growth_pe6.5_gamma_5e-4_1_s", max_growth(&p));
+    // The paper's Pe grid 0.5, 1, …, 13 at γ = 1e-2: the largest leading
+    // growth rate (negative = HSS stable on the whole grid).
+    let worst = (1..=26)
+        .map(|i| max_growth(&h.params(&s.params, 0.5 * i as f64, 1e-2)))
+        .fold(f64::NEG_INFINITY, f64::max);
+    k.set("max_growth_gamma_1e-2_1_s", worst);
+}
+
+/// The largest growth rate of any non-trivial HSS mode at `p` (`NaN` if invalid).
+fn max_growth(p: &Params) -> f64 {
+    match Model::new(p.clone()).and_then(|m| modes(&m)) {
+        Ok(ms) => ms
+            .iter()
+            .map(|m| m.growth_rate_1_s)
+            .fold(f64::NEG_INFINITY, f64::max),
+        Err(_) => f64::NAN,
+    }
 }
 
 /// The leading growth rate and period of `sym` at `p` (`-inf` if the class is empty).
@@ -276,87 +701,6 @@ pub fn pe_critical(
     let (a, b) = (it.a, it.b);
     let pe = 0.5 * (a + b);
     (pe, g(pe).1)
-}
-
-impl SimulationSource {
-    fn stability(&self, h: &Hypothesis, k: &mut KeyNumbers) {
-        let s = &self.spec;
-        for (sym, name) in [
-            (Symmetry::Antisymmetric, "antisymmetric"),
-            (Symmetry::Symmetric, "symmetric"),
-        ] {
-            let (pe, per) = pe_critical(h, &s.params, s.params.gamma, sym, 0.5, 40.0, 1e-9);
-            k.set(&format!("pe_cr_{name}"), pe);
-            k.set(&format!("onset_period_{name}_s"), per);
-        }
-    }
-
-    fn fig3(&self, h: &Hypothesis, k: &mut KeyNumbers) {
-        let s = &self.spec;
-        let p = h.params(&s.params, s.rest_pe, 5e-4);
-        k.set("max_growth_pe6.5_gamma_5e-4_1_s", max_growth(&p));
-        // The paper's Pe grid 0.5, 1, …, 13 at γ = 1e-2: the largest leading
-        // growth rate (negative = HSS stable on the whole grid).
-        let worst = (1..=26)
-            .map(|i| max_growth(&h.params(&s.params, 0.5 * i as f64, 1e-2)))
-            .fold(f64::NEG_INFINITY, f64::max);
-        k.set("max_growth_gamma_1e-2_1_s", worst);
-    }
-}
-
-/// The largest growth rate of any non-trivial HSS mode at `p` (`NaN` if invalid).
-fn max_growth(p: &Params) -> f64 {
-    match Model::new(p.clone()).and_then(|m| modes(&m)) {
-        Ok(ms) => ms
-            .iter()
-            .map(|m| m.growth_rate_1_s)
-            .fold(f64::NEG_INFINITY, f64::max),
-        Err(_) => f64::NAN,
-    }
-}
-
-impl KeySource for SimulationSource {
-    fn key_numbers(&self, h: &Hypothesis, parts: &[Part]) -> KeyNumbers {
-        let s = &self.spec;
-        let mut k = KeyNumbers::empty();
-        for part in parts {
-            match part {
-                Part::Stability => self.stability(h, &mut k),
-                Part::Fig3 => self.fig3(h, &mut k),
-                Part::Symmetric => {
-                    let p = h.params(&s.params, s.params.pe, s.params.gamma);
-                    if let Some(g) = growth_on_symmetric_orbit(&p, s) {
-                        k.set("symmetric_period_s", g.symmetric_period_s);
-                        k.set("antisymmetric_growth_1_s", g.growth_1_s);
-                        k.set("symmetric_growth_error_1_s", g.growth_error_1_s);
-                    }
-                }
-                Part::Rest => {
-                    let p = h.params(&s.params, s.rest_pe, s.params.gamma);
-                    if let Some(g) = growth_on_symmetric_orbit(&p, s) {
-                        k.set("rest_growth_pe6.5_1_s", g.growth_1_s);
-                        k.set("rest_growth_error_1_s", g.growth_error_1_s);
-                    }
-                }
-                Part::Orbit => {
-                    let p = h.params(&s.params, s.params.pe, s.params.gamma);
-                    if let Some(OrbitNumbers {
-                        transition_time_s,
-                        antisymmetric_period_s,
-                        position_amplitude_um,
-                        max_speed_um_s,
-                    }) = orbit_numbers(&p, s)
-                    {
-                        k.set("transition_time_s", transition_time_s);
-                        k.set("antisymmetric_period_s", antisymmetric_period_s);
-                        k.set("position_amplitude_um", position_amplitude_um);
-                        k.set("max_speed_um_s", max_speed_um_s);
-                    }
-                }
-            }
-        }
-        k
-    }
 }
 
 /// Illinois regula falsi on a bracket `[a, b]` whose values `ga`, `gb` have

@@ -28,7 +28,7 @@
 //! the paper's "non-moving"); its root is where `σ_as = 0`, and the
 //! hypothesis is evaluated 1 % beyond it, on the resting side.
 
-use super::keys::{Hypothesis, Illinois, KeyNumbers, KeySource, Param, Part};
+use super::keys::{Hypothesis, KeyNumbers, OrbitSource, Param, Part, Path};
 use crate::figs::report::{judge, Claim, Verdict};
 use rayon::prelude::*;
 use solver::variant::Variant;
@@ -140,38 +140,69 @@ pub struct Elasticity {
     pub error: f64,
 }
 
-/// Evaluate `hyps` in parallel (order kept, so the result is the same at any thread count).
-pub fn evaluate_all(src: &dyn KeySource, hyps: &[Hypothesis], parts: &[Part]) -> Vec<KeyNumbers> {
-    hyps.par_iter().map(|h| src.key_numbers(h, parts)).collect()
+/// Evaluate `hyps` in parallel from the base orbits (order kept, so the
+/// result is the same at any thread count).
+pub fn evaluate_all(src: &OrbitSource, hyps: &[Hypothesis], parts: &[Part]) -> Vec<KeyNumbers> {
+    hyps.par_iter()
+        .map(|h| src.key_numbers_from(h, parts, &[None, None, None]).0)
+        .collect()
 }
 
-/// The elasticities of [`ELASTIC_KEYS`] in every parameter of [`Param::ALL`].
-pub fn elasticities(src: &dyn KeySource, base: &KeyNumbers, h1: f64) -> Vec<Elasticity> {
-    let h2 = 2.0 * h1;
-    let mut hyps = Vec::new();
-    for p in Param::ALL {
-        for x in [h1, -h1, h2, -h2] {
-            hyps.push(Hypothesis::scaled(p, x.exp()));
+/// Absolute accuracy `δq` of a key number `q` with base value `q0` at the
+/// base, from the solvers' tolerances: Pe_cr to its regula-falsi tolerance
+/// 1e-9; onset periods to 1e-9 relative (eigenvalues to round-off at a Pe
+/// 1e-9 off); orbit periods, amplitude and v_drop to 1e-8 relative (Newton
+/// tolerance 1e-10 on the state; the solver's stated accuracy); `σ_as` to
+/// 1e-9 / T_s (|μ| from the exact monodromy of an orbit converged to
+/// 1e-10); the transition through `σ_as`, `δt = t δσ / σ`.
+pub fn accuracy(key: &str, q0: f64, base: &KeyNumbers) -> f64 {
+    let ts = base.get("symmetric_period_s");
+    match key {
+        "pe_cr_antisymmetric" | "pe_cr_symmetric" => 1e-9,
+        "onset_period_antisymmetric_s" | "onset_period_symmetric_s" => 1e-9 * q0.abs(),
+        "antisymmetric_growth_1_s" | "rest_growth_pe6.5_1_s" => 1e-9 / ts,
+        "transition_time_s" => {
+            q0.abs() * (1e-9 / ts) / base.get("antisymmetric_growth_1_s").abs() + 1e-8 * q0.abs()
         }
+        _ => 1e-8 * q0.abs(),
     }
+}
+
+/// The elasticities of [`ELASTIC_KEYS`] in every parameter of [`Param::ALL`]:
+/// for each parameter and direction a [`Path`] from the base to `±h_1`, then
+/// `±2 h_1` (predicted linearly from the base and `±h_1`).
+pub fn elasticities(src: &OrbitSource, base: &KeyNumbers, h1: f64) -> Vec<Elasticity> {
+    let h2 = 2.0 * h1;
     let parts = [Part::Stability, Part::Symmetric, Part::Rest, Part::Orbit];
-    let ks = evaluate_all(src, &hyps, &parts);
+    let jobs: Vec<(Param, f64)> = Param::ALL
+        .iter()
+        .flat_map(|&p| [(p, 1.0), (p, -1.0)])
+        .collect();
+    let ks: Vec<[KeyNumbers; 2]> = jobs
+        .par_iter()
+        .map(|&(p, sign)| {
+            let mut path = Path::new(src, p);
+            let a = path.eval(sign * h1, &parts);
+            let b = path.eval(sign * h2, &parts);
+            [a, b]
+        })
+        .collect();
     let mut out = Vec::new();
     for (i, p) in Param::ALL.iter().enumerate() {
-        let k = &ks[4 * i..4 * i + 4];
+        let (plus, minus) = (&ks[2 * i], &ks[2 * i + 1]);
         for key in ELASTIC_KEYS {
             let q0 = base.get(key);
-            let q = |j: usize| k[j].get(key);
-            let d1 = (q(0) - q(1)) / (2.0 * h1 * q0);
-            let d2 = (q(2) - q(3)) / (2.0 * h2 * q0);
+            let d1 = (plus[0].get(key) - minus[0].get(key)) / (2.0 * h1 * q0);
+            let d2 = (plus[1].get(key) - minus[1].get(key)) / (2.0 * h2 * q0);
+            let round_off = 1.5 * accuracy(key, q0, base) / (h1 * q0.abs());
             out.push(Elasticity {
                 param: *p,
                 key,
-                base: base.get(key),
+                base: q0,
                 d_h1: d1,
                 d_h2: d2,
                 elasticity: (4.0 * d1 - d2) / 3.0,
-                error: (d1 - d2).abs() / 3.0,
+                error: (d1 - d2).abs() / 3.0 + round_off,
             });
         }
     }
@@ -191,21 +222,25 @@ pub struct Root {
     pub status: &'static str,
     /// Key-number evaluations spent.
     pub evaluations: usize,
+    /// Every key number at the hypothesis the root stands for ([`root_factor`]).
+    pub numbers: Option<KeyNumbers>,
 }
 
 fn part_of(key: &str) -> Part {
     match key {
-        "symmetric_period_s" | "antisymmetric_growth_1_s" => Part::Symmetric,
+        "symmetric_period_s" => Part::SymmetricPeriod,
+        "antisymmetric_growth_1_s" | "transition_time_s" => Part::Symmetric,
         "rest_growth_pe6.5_1_s" => Part::Rest,
         "pe_cr_antisymmetric" | "pe_cr_symmetric" => Part::Stability,
         _ => Part::Orbit,
     }
 }
 
-/// The factor on `param` that brings `key` to `target` (see the module doc).
+/// The factor on `param` that brings `key` to `target` (see the module
+/// doc), then every key number at it ([`root_factor`]).
 #[allow(clippy::too_many_arguments)]
 pub fn find_root(
-    src: &dyn KeySource,
+    src: &OrbitSource,
     claim: &'static str,
     key: &'static str,
     target: f64,
@@ -215,66 +250,84 @@ pub fn find_root(
     range: [f64; 2],
 ) -> Root {
     let parts = [part_of(key)];
-    let evals = std::cell::Cell::new(0usize);
-    let g = |x: f64| {
-        evals.set(evals.get() + 1);
-        src.key_numbers(&Hypothesis::scaled(param, x.exp()), &parts)
-            .get(key)
-            - target
+    let mut path = Path::new(src, param);
+    let mut evals = 0usize;
+    let mut g = |path: &mut Path, x: f64| {
+        evals += 1;
+        path.eval(x, &parts).get(key) - target
     };
-    let done = |factor: f64, status: &'static str, evaluations: usize| Root {
-        claim,
-        param,
-        factor,
-        status,
-        evaluations,
-    };
-    let g0 = q0 - target;
-    // Linear estimate of ln f: for a target 0 (a growth rate) in absolute terms.
-    let slope = elasticity * q0; // dq / d ln p
-    let x0 = -g0 / slope;
     let (lo, hi) = (range[0].ln(), range[1].ln());
-    if !x0.is_finite() {
-        return done(f64::NAN, "insensitive", 0);
-    }
-    if x0 > 2.0 * hi || x0 < 2.0 * lo {
-        return done(f64::NAN, "out of range (linear estimate)", 0);
-    }
-    let mut b = if x0 > 0.0 { hi } else { lo };
-    let mut gb = g(b);
-    let mut tries = 0;
-    while gb.is_nan() && tries < 3 {
-        b *= 0.5;
-        gb = g(b);
-        tries += 1;
-    }
-    if gb.is_nan() {
-        return done(
-            f64::NAN,
-            "not measurable towards the range end",
-            evals.get(),
-        );
-    }
-    if gb.signum() == g0.signum() {
-        return done(f64::NAN, "no root in range", evals.get());
-    }
-    let mut it = Illinois::new(0.0, g0, b, gb);
-    while (it.b - it.a).abs() > 1e-3 && evals.get() < 16 {
-        let m = it.propose();
-        let gm = g(m);
-        if gm.is_nan() {
-            return done(f64::NAN, "not measurable inside the bracket", evals.get());
+    let g0 = q0 - target;
+    let slope = elasticity * q0; // dq / d ln p
+    let x_lin = -g0 / slope;
+    let done = |path: &mut Path, factor: f64, status: &'static str, evaluations: usize| {
+        let numbers = factor.is_finite().then(|| {
+            path.eval(
+                root_factor(claim, factor).ln(),
+                &[
+                    Part::Stability,
+                    Part::Symmetric,
+                    Part::Rest,
+                    Part::Orbit,
+                    Part::Fig3,
+                ],
+            )
+        });
+        Root {
+            claim,
+            param,
+            factor,
+            status,
+            evaluations,
+            numbers,
         }
-        it.update(m, gm, gm.signum() == it.gb.signum());
+    };
+    if !x_lin.is_finite() {
+        return done(&mut path, f64::NAN, "insensitive", 0);
     }
-    let (a, b, ga, gb) = (it.a, it.b, it.ga, it.gb);
-    let x = if ga.abs() < gb.abs() { a } else { b };
-    done(x.exp(), "found", evals.get())
+    if x_lin > 2.0 * hi || x_lin < 2.0 * lo {
+        return done(&mut path, f64::NAN, "out of range (linear estimate)", 0);
+    }
+    // Secant iteration from (0, g0) and the clamped linear estimate.
+    let (mut x0, mut gx0) = (0.0, g0);
+    let mut x1 = x_lin.clamp(lo, hi);
+    for _ in 0..12 {
+        let mut g1 = g(&mut path, x1);
+        let mut halvings = 0;
+        while g1.is_nan() && halvings < 3 {
+            x1 = 0.5 * (x0 + x1);
+            g1 = g(&mut path, x1);
+            halvings += 1;
+        }
+        if g1.is_nan() {
+            let e = evals;
+            return done(&mut path, f64::NAN, "not measurable on the way", e);
+        }
+        if g1 == 0.0 {
+            let e = evals;
+            return done(&mut path, x1.exp(), "found", e);
+        }
+        let x2 = (x1 - g1 * (x1 - x0) / (g1 - gx0)).clamp(lo, hi);
+        if !x2.is_finite() {
+            break;
+        }
+        if (x2 - x1).abs() <= 1e-4 {
+            let e = evals;
+            return if x2 == x1 && (x1 == lo || x1 == hi) && g1.signum() == g0.signum() {
+                done(&mut path, f64::NAN, "no root in range", e)
+            } else {
+                done(&mut path, x2.exp(), "found", e)
+            };
+        }
+        (x0, gx0, x1) = (x1, g1, x2);
+    }
+    let e = evals;
+    done(&mut path, f64::NAN, "secant did not converge", e)
 }
 
 /// Every root search of [`TO_FIX`] × [`Param::ALL`], in parallel.
 pub fn roots(
-    src: &dyn KeySource,
+    src: &OrbitSource,
     claims: &[Claim],
     base: &KeyNumbers,
     el: &[Elasticity],
@@ -298,14 +351,18 @@ pub fn roots(
         .collect()
 }
 
-/// The hypothesis a found root stands for; the rest claim's 1 % beyond its
+/// The factor a found root stands for: the rest claim's 1 % beyond its
 /// root, away from the base (where σ_as > 0: ours moves).
-pub fn root_hypothesis(r: &Root) -> Hypothesis {
-    let mut f = r.factor;
-    if r.claim == "fig3.pe65_rest" {
-        f = if f > 1.0 { f * 1.01 } else { f / 1.01 };
+pub fn root_factor(claim: &str, f: f64) -> f64 {
+    if claim == "fig3.pe65_rest" {
+        if f > 1.0 {
+            f * 1.01
+        } else {
+            f / 1.01
+        }
+    } else {
+        f
     }
-    Hypothesis::scaled(r.param, f)
 }
 
 /// The model variants, each at the nominal parameters.

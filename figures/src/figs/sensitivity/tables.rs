@@ -82,7 +82,10 @@ pub fn render(s: &Study) -> String {
     let _ = writeln!(
         out,
         "## Elasticities ∂ln q / ∂ln p\n\nRichardson extrapolation of central \
-         differences at h and 2h in ln p; ± the error estimate |D(h) − D(2h)|/3. \
+         differences at h and 2h in ln p; ± the error estimate |D(h) − D(2h)|/3 \
+         plus the round-off bound of the solvers' accuracy. Orbit numbers from \
+         periodic orbits (`solver::orbit`), each perturbed orbit by Newton from \
+         its neighbour; the transition time is predicted from T_s and σ_as. \
          A factor on a parameter applies wherever the paper states it (Pe_cr in \
          nominal units, so its Pe column is −1 exactly).\n"
     );
@@ -110,6 +113,7 @@ pub fn render(s: &Study) -> String {
             .collect();
         let _ = writeln!(out, "| `{key}` | {} |", cells.join(" | "));
     }
+    identities(&mut out, s);
     let _ = writeln!(
         out,
         "\n## Smallest single change per differing claim\n\nFor each claim, the \
@@ -156,6 +160,76 @@ pub fn render(s: &Study) -> String {
     );
     let rows: Vec<&HypothesisRow> = s.variants.iter().collect();
     hypothesis_rows(&mut out, &rows, "variant");
-    let _ = writeln!(out, "\nStudy computed in {:.1} s.", s.wall_s);
+    let _ = writeln!(out, "\nStudy computed in {:.1} s:", s.wall_s);
+    for (name, t, m) in &s.phases {
+        let _ = writeln!(
+            out,
+            "- {name}: {t:.1} s (period maps so far: symmetric {} plain + {} tangent, antisymmetric {} plain + {} tangent)",
+            m[0], m[1], m[2], m[3]
+        );
+    }
     out
+}
+
+/// The exact scaling identities (see `tests/tests/sensitivity.rs`) with
+/// their residuals against the summed error estimates.
+fn identities(out: &mut String, s: &Study) {
+    let el = |key: &str, p: &str| {
+        s.elasticities
+            .iter()
+            .find(|e| e.key == key && e.parameter == p)
+            .map(|e| {
+                (
+                    e.elasticity.unwrap_or(f64::NAN),
+                    e.error_estimate.unwrap_or(f64::NAN),
+                )
+            })
+            .unwrap_or((f64::NAN, f64::NAN))
+    };
+    let _ = writeln!(
+        out,
+        "\n### Scaling identities\n\nExact symmetries of the model (at fixed Pe, ρ_g, c_0): \
+         time (E, D × k: time runs k× faster), Σ = −τ; friction (η_g, η_f, β, γ, E × k: \
+         nothing changes), Σ = 0; length (L × λ, D × λ², β, γ × λ⁻²), \
+         E_L + 2E_D − 2E_β − 2E_γ = ℓ (τ, ℓ: the key's powers of time and length). \
+         Residual | bound (summed error estimates).\n\n\
+         | q | time | friction | length |\n|---|---|---|---|"
+    );
+    for key in ELASTIC_KEYS {
+        let (tau, ell) = match key {
+            k if k.starts_with("pe_cr") => (0.0, 0.0),
+            "position_amplitude_um" => (0.0, 1.0),
+            "max_speed_um_s" => (-1.0, 1.0),
+            k if k.ends_with("_1_s") => (-1.0, 0.0),
+            _ => (1.0, 0.0),
+        };
+        let sums: [(&[(&str, f64)], f64); 3] = [
+            (&[("E", 1.0), ("D", 1.0)], -tau),
+            (
+                &[
+                    ("eta_g", 1.0),
+                    ("eta_f", 1.0),
+                    ("beta", 1.0),
+                    ("gamma", 1.0),
+                    ("E", 1.0),
+                ],
+                0.0,
+            ),
+            (
+                &[("L", 1.0), ("D", 2.0), ("beta", -2.0), ("gamma", -2.0)],
+                ell,
+            ),
+        ];
+        let cells: Vec<String> = sums
+            .iter()
+            .map(|(w, want)| {
+                let (v, e) = w.iter().fold((0.0, 0.0), |a, (p, c)| {
+                    let (x, er) = el(key, p);
+                    (a.0 + c * x, a.1 + c.abs() * er)
+                });
+                format!("{:.1e} \\| {:.1e}", v - want, e)
+            })
+            .collect();
+        let _ = writeln!(out, "| `{key}` | {} |", cells.join(" | "));
+    }
 }
