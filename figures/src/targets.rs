@@ -5,7 +5,7 @@
 
 use crate::figs::common::{Ctx, FigError, Outcome};
 use crate::figs::{
-    appendix_b, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity, transition, FIGURES,
+    appendix_b, attractors, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity, transition, FIGURES,
 };
 use std::time::Instant;
 
@@ -22,6 +22,7 @@ pub fn build_target(id: &str, ctx: &Ctx) -> Result<Outcome, FigError> {
         fig5::ID => fig5::build(ctx),
         appendix_b::ID => appendix_b::build(ctx),
         transition::ID => transition::build(ctx),
+        attractors::ID => attractors::build(ctx),
         bifurcation::ID => bifurcation::build(ctx),
         sensitivity::ID => sensitivity::build(ctx),
         REPORT => report::build(),

@@ -14,7 +14,8 @@ usage: cargo xtask <target> [flags]
 
 targets:
   figures                 all figures            (porodrop figures [flags])
-  fig1 fig2 fig3 fig4 fig5 appendix_b bifurcation transition sensitivity
+  fig1 fig2 fig3 fig4 fig5 appendix_b bifurcation transition attractors
+  sensitivity
                           one figure             (porodrop figure <name> [flags])
   bench                   benchmarks             (porodrop bench [--quick] [--out DIR])
   report                  the report             (porodrop figure report [flags])
@@ -38,7 +39,7 @@ in data/paper/); only `publish` writes the committed paper/.
 
 The single dev profile (opt-level 3) is used throughout; --release is never passed.";
 
-const FIGURES: [&str; 9] = [
+const FIGURES: [&str; 10] = [
     "fig1",
     "fig2",
     "fig3",
@@ -47,6 +48,7 @@ const FIGURES: [&str; 9] = [
     "appendix_b",
     "bifurcation",
     "transition",
+    "attractors",
     "sensitivity",
 ];
 

@@ -64,7 +64,7 @@
 //! robustness), `orchestrate` (run, shard, merge, entry points),
 //! `draw` (the figure).
 
-mod draw;
+pub mod draw;
 
 use super::common::{
     data_dir, data_root, figure_dir, git_commit, scene_path, Ctx, FigError, Outcome,

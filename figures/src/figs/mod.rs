@@ -6,6 +6,7 @@
 //! `paper/REPRODUCTION.md` from the summaries and `paper/claims.toml`.
 
 pub mod appendix_b;
+pub mod attractors;
 pub mod bifurcation;
 pub mod cache;
 pub mod common;
@@ -62,6 +63,10 @@ pub const FIGURES: &[FigureTarget] = &[
     FigureTarget {
         id: transition::ID,
         caption: "Fig. 1's transition time against the seeded antisymmetric amplitude, predicted by the symmetric orbit's leading antisymmetric Floquet exponent",
+    },
+    FigureTarget {
+        id: attractors::ID,
+        caption: "Fig. 3's cells as attractors: which of the symmetric and antisymmetric periodic orbits is stable at each cell, and the cells still switching inside the analysis window",
     },
     FigureTarget {
         id: sensitivity::ID,

@@ -1,0 +1,326 @@
+//! Fig. 3 as attractors (`cargo xtask attractors`): at every Fig. 3 cell
+//! whose HSS is unstable, the symmetric and the antisymmetric periodic orbit
+//! at that cell's resolution (`N`, `dt` of `figures/scenes/fig3.toml`) and
+//! their Floquet stability, giving a verdict per cell ([`verdict`]):
+//! `symmetric` (a stable non-moving oscillation), `antisymmetric` (stable
+//! regular motion), `both` (bistable), `neither`, `not_found` (Newton
+//! failed; the reason per class is in the table), `hss`. Beside it, Fig. 3's
+//! class and numbers, and a stationarity test of the cell's analysis window
+//! `[5000, 10000]` s ([`window`]): cells still switching inside the window.
+//!
+//! Orbits: [`orbits`] (natural continuation along each γ row from the Hopf
+//! points). Each `(γ, class)` row is one job on a rayon pool (`jobs`
+//! threads); a job is sequential and its numbers do not depend on the
+//! thread count. Each job is cached as JSON under
+//! `<data root>/cache/attractors/<key>.json`, `key` = SHA-256 of the row's
+//! cells (Pe, N, dt, HSS stability), the Newton settings, the source of
+//! [`orbits`] and the solver version and revision.
+//!
+//! Claim `fig3.pe65_rest` ([`pe65`]): for the cells `γ ≤ 1e-5` at Pe 6.5, the
+//! symmetric orbit's leading antisymmetric exponent `λ`, the escape time
+//! `ln(A_sat / A_seed) / λ` predicted for the seeds of `[pe65]` and the time
+//! the cell's run actually switched.
+//!
+//! Outputs: `data/attractors/attractors.parquet` (one row per Fig. 3 cell,
+//! sorted by `(gamma_kg_s, pe)`), `data/attractors/summary.json` (counts per
+//! verdict, verdict × Fig. 3 class, the switching cells with their window's
+//! and their attractor's numbers, the Pe 6.5 table, wall times),
+//! `paper/figures/attractors.{png,svg}`.
+
+pub mod draw;
+pub mod orbits;
+pub mod pe65;
+pub mod table;
+pub mod verdict;
+pub mod window;
+
+use super::common::*;
+use super::fig3;
+use orbits::{row_class, ClassOrbit, Newton, RowCell};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use solver::orbit::Branch;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::time::Instant;
+use table::Row;
+use verdict::{verdict, Verdict};
+
+/// Target id.
+pub const ID: &str = "attractors";
+
+/// `figures/scenes/attractors.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Newton settings.
+    pub orbit: Newton,
+    /// The stationarity test.
+    pub transients: window::Test,
+    /// The Pe 6.5 question.
+    pub pe65: pe65::Question,
+}
+
+impl Config {
+    /// Parse and check.
+    pub fn from_toml(text: &str) -> Result<Self, FigError> {
+        let c: Config =
+            toml::from_str(text).map_err(|e| FigError::Other(format!("{ID}: {e}")))?;
+        let bad = |m: &str| Err(FigError::Other(format!("{ID} config: {m}")));
+        if !(c.orbit.tol > 0.0 && c.orbit.tol < 1e-3) || c.orbit.max_iterations == 0 {
+            return bad("orbit.tol must lie in (0, 1e-3) and orbit.max_iterations be >= 1");
+        }
+        if c.transients.sub_windows < 3 || !(c.transients.sigmas > 0.0) {
+            return bad("transients.sub_windows must be >= 3 and transients.sigmas > 0");
+        }
+        if c.pe65.seed_amplitudes.iter().any(|a| !(*a > 0.0 && *a < 1.0)) {
+            return bad("pe65.seed_amplitudes must lie in (0, 1)");
+        }
+        Ok(c)
+    }
+
+    /// The committed scene.
+    pub fn load() -> Result<Self, FigError> {
+        let p = scene_path(ID);
+        let text = std::fs::read_to_string(&p)
+            .map_err(|e| FigError::Other(format!("cannot read {}: {e}", p.display())))?;
+        Self::from_toml(&text)
+    }
+}
+
+/// One cached `(γ, class)` job.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RowRun {
+    /// Friction (kg/s).
+    pub gamma_kg_s: f64,
+    /// `symmetric` / `antisymmetric`.
+    pub branch: String,
+    /// Per cell of the row, in Pe order.
+    pub orbits: Vec<ClassOrbit>,
+    /// Wall time of the computation (s; not in the Parquet file).
+    pub wall_s: f64,
+}
+
+/// Cache key of one job.
+pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> String {
+    let mut parts = format!("gamma {gamma:e} branch {}\n{nw:?}\n", branch.name());
+    for c in cells {
+        parts.push_str(&format!("{:e} {} {:e} {}\n", c.pe, c.n, c.dt_s, c.unstable));
+    }
+    fig3::solver_keyed_hash(
+        "porodrop attractors row v1",
+        &[parts.as_bytes(), include_str!("attractors/orbits.rs").as_bytes()],
+    )
+}
+
+/// Run (or read from `cache`) one job.
+pub fn row_job(
+    cache: &Path,
+    gamma: f64,
+    branch: Branch,
+    cells: &[RowCell],
+    nw: &Newton,
+    force: bool,
+) -> Result<(RowRun, String, bool), FigError> {
+    let key = job_key(gamma, branch, cells, nw);
+    let path = cache.join(format!("{key}.json"));
+    if !force {
+        if let Some(r) = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<RowRun>(&t).ok())
+        {
+            return Ok((r, key, true));
+        }
+    }
+    let t0 = Instant::now();
+    let orbits = row_class(gamma, branch, cells, nw);
+    let run = RowRun {
+        gamma_kg_s: gamma,
+        branch: branch.name().into(),
+        orbits,
+        wall_s: t0.elapsed().as_secs_f64(),
+    };
+    let text = serde_json::to_string(&run).map_err(|e| FigError::Other(e.to_string()))?;
+    crate::io::write_atomic(&path, text.as_bytes())?;
+    Ok((run, key, false))
+}
+
+/// The Fig. 3 rows (`phase_diagram.parquet`), building Fig. 3 first (a
+/// cache hit when it is up to date; never forced from here).
+fn fig3_rows(ctx: &Ctx) -> Result<Vec<fig3::CellResult>, FigError> {
+    let quiet = Ctx {
+        force: false,
+        ..ctx.clone()
+    };
+    fig3::build(&quiet)?;
+    let p = fig3::Paths::standard().data.join("phase_diagram.parquet");
+    let (df, _) = crate::io::read_parquet(&p)?;
+    fig3::frame_rows(&df)
+}
+
+/// Build the target.
+pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
+    let start = Instant::now();
+    let cfg = Config::load()?;
+    let f3 = fig3::Config::load()?;
+    let mut cells3 = fig3_rows(ctx)?;
+    cells3.sort_by(|a, b| (a.gamma_kg_s, a.pe).partial_cmp(&(b.gamma_kg_s, b.pe)).unwrap());
+    let mut gammas: Vec<f64> = cells3.iter().map(|r| r.gamma_kg_s).collect();
+    gammas.dedup();
+    let row_cells = |g: f64| -> Vec<RowCell> {
+        cells3
+            .iter()
+            .filter(|r| r.gamma_kg_s == g)
+            .map(|r| RowCell {
+                pe: r.pe,
+                n: r.n as usize,
+                dt_s: r.dt_s,
+                unstable: r.class != fig3::Class::Hss,
+            })
+            .collect()
+    };
+    let jobs: Vec<(f64, Branch)> = gammas
+        .iter()
+        .flat_map(|&g| [(g, Branch::Symmetric), (g, Branch::Antisymmetric)])
+        .collect();
+    let cache = data_root().join("cache").join(ID);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(ctx.jobs)
+        .build()
+        .map_err(|e| FigError::Other(e.to_string()))?;
+    let done: Vec<Result<(RowRun, String, bool), FigError>> = pool.install(|| {
+        jobs.par_iter()
+            .map(|&(g, b)| row_job(&cache, g, b, &row_cells(g), &cfg.orbit, ctx.force))
+            .collect()
+    });
+    let mut runs = Vec::new();
+    let mut by_job: BTreeMap<(usize, bool), RowRun> = BTreeMap::new();
+    for (r, (g, b)) in done.into_iter().zip(&jobs) {
+        let (run, key, hit) = r?;
+        if ctx.verbose {
+            eprintln!(
+                "attractors: γ {g:e} {}: {:.1} s{}",
+                b.name(),
+                run.wall_s,
+                if hit { " (cached)" } else { "" }
+            );
+        }
+        runs.push((key, hit));
+        let gi = gammas.iter().position(|x| x == g).unwrap_or(0);
+        by_job.insert((gi, *b == Branch::Antisymmetric), run);
+    }
+    // Rows: orbits, verdict, window test.
+    let fig3_cache = fig3::Paths::standard().cache;
+    let scenes: BTreeMap<(u64, u64), solver::Scene> = f3
+        .cells()
+        .into_iter()
+        .map(|c| ((c.gamma_kg_s.to_bits(), c.pe.to_bits()), c.scene))
+        .collect();
+    let mut rows = Vec::with_capacity(cells3.len());
+    let mut series = BTreeMap::new();
+    for (gi, &g) in gammas.iter().enumerate() {
+        let here: Vec<&fig3::CellResult> = cells3.iter().filter(|r| r.gamma_kg_s == g).collect();
+        for (k, c3) in here.iter().enumerate() {
+            let pick = |anti: bool| by_job.get(&(gi, anti)).and_then(|r| r.orbits.get(k)).cloned();
+            let (sym, anti) = match (pick(false), pick(true)) {
+                (Some(s), Some(a)) => (s, a),
+                _ => return Err(FigError::Other(format!("{ID}: row γ {g:e} is short"))),
+            };
+            let (v, complete) = verdict(&sym, &anti);
+            let run = scenes
+                .get(&(g.to_bits(), c3.pe.to_bits()))
+                .filter(|_| c3.cache_key.is_some())
+                .and_then(|s| fig3::load_cell(&fig3_cache, s, f3.early_exit.as_ref()));
+            let win = run.as_ref().and_then(|r| {
+                let cut = c3.transient_cut_s?;
+                window::stationarity(
+                    &r.t_s,
+                    &r.position_um,
+                    &r.velocity_um_s,
+                    cut,
+                    f3.base.run.t_end_s,
+                    &cfg.transients,
+                )
+            });
+            if let Some(r) = run {
+                series.insert((g.to_bits(), c3.pe.to_bits()), r);
+            }
+            rows.push(Row {
+                cell: (*c3).clone(),
+                verdict: v,
+                complete,
+                sym,
+                anti,
+                window: win,
+            });
+        }
+    }
+    let dir = data_dir(ID);
+    let pq = dir.join("attractors.parquet");
+    let meta = vec![
+        ("porodrop.figure".to_string(), ID.to_string()),
+        ("porodrop.version".into(), env!("CARGO_PKG_VERSION").into()),
+        ("porodrop.git_commit".into(), git_commit()),
+        ("porodrop.scheme".into(), "ars443".into()),
+        ("porodrop.dt_s".into(), "per cell (column dt_s)".into()),
+        ("porodrop.n".into(), "per cell (column n)".into()),
+        (
+            "porodrop.scene_toml".into(),
+            std::fs::read_to_string(scene_path(ID)).unwrap_or_default(),
+        ),
+    ];
+    crate::io::write_parquet_atomic(&pq, &mut table::frame(&rows)?, &meta)?;
+    let stem = figure_dir().join(ID);
+    draw::plot(&rows, &stem)?;
+    let p65 = pe65::answer(&cfg.pe65, &rows, &series);
+    let mut numbers = BTreeMap::new();
+    let mut extra = BTreeMap::new();
+    for v in Verdict::ALL {
+        let k = rows.iter().filter(|r| r.verdict == v).count();
+        numbers.insert(format!("count_{}", v.label()), k as f64);
+    }
+    numbers.insert(
+        "count_incomplete".into(),
+        rows.iter().filter(|r| !r.complete).count() as f64,
+    );
+    let switching: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.window.as_ref().is_some_and(|w| w.switching))
+        .collect();
+    numbers.insert("count_switching".into(), switching.len() as f64);
+    numbers.insert("cells".into(), rows.len() as f64);
+    numbers.extend(p65.numbers.clone());
+    extra.insert("cross_table".into(), table::cross_table(&rows));
+    extra.insert("not_found_reasons".into(), table::reasons(&rows));
+    extra.insert(
+        "switching_cells".into(),
+        serde_json::Value::Array(switching.iter().map(|r| table::switch_entry(r)).collect()),
+    );
+    extra.insert("pe65".into(), p65.table);
+    let sum = dir.join("summary.json");
+    let mut m = summary_of(&numbers);
+    m.extend(extra);
+    write_summary(&sum, &m)?;
+    // Wall times are not deterministic: a file of their own.
+    let wall: BTreeMap<String, f64> = by_job
+        .values()
+        .map(|r| (format!("{}_{:e}", r.branch, r.gamma_kg_s), r.wall_s))
+        .chain(std::iter::once((
+            "target_s".to_string(),
+            start.elapsed().as_secs_f64(),
+        )))
+        .collect();
+    let tp = dir.join("timings.json");
+    write_summary(&tp, &summary_of(&wall))?;
+    Ok(Outcome {
+        numbers,
+        runs,
+        paths: vec![
+            pq,
+            stem.with_extension("png"),
+            stem.with_extension("svg"),
+            sum,
+            tp,
+        ],
+    })
+}

@@ -1,0 +1,241 @@
+//! The figure: Fig. 3's grid (γ as equally spaced columns, Pe up), each cell
+//! filled with its Fig. 3 class colour, the attractor verdict as a marker
+//! (circle symmetric, triangle antisymmetric, both, cross neither, "?" not
+//! found; none for HSS) and the cells switching inside the analysis window
+//! framed in black.
+
+use super::table::Row;
+use super::verdict::Verdict;
+use crate::figs::common::FigError;
+use crate::figs::fig3::draw::class_color;
+use crate::figs::fig3::Class;
+use crate::plot::{save_png_svg, Drawing, PlotError, Style, FONT};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Figure size (px).
+pub const SIZE: (u32, u32) = (1500, 1000);
+
+struct Grid<'a> {
+    rows: &'a [Row],
+    gammas: Vec<f64>,
+    pes: Vec<f64>,
+}
+
+fn gamma_label(g: f64) -> String {
+    if g == 0.0 {
+        "0".into()
+    } else {
+        format!("{g:.1e}").replace(".0e", "e")
+    }
+}
+
+type Chart<'a, 'b, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn marker<DB: DrawingBackend>(
+    chart: &mut Chart<'_, '_, DB>,
+    v: Verdict,
+    (x, y): (f64, f64),
+    r: i32,
+    st: &Style,
+) -> Result<(), PlotError> {
+    let w = st.px(2.5);
+    let tri = |dx: f64| {
+        let c = (x + dx, y);
+        EmptyElement::at(c)
+            + Polygon::new(vec![(0, -r), (-r, r * 4 / 5), (r, r * 4 / 5)], BLACK.filled())
+    };
+    let circ = |dx: f64| {
+        EmptyElement::at((x + dx, y))
+            + Circle::new((0, 0), r, WHITE.filled())
+            + Circle::new((0, 0), r, BLACK.stroke_width(w))
+    };
+    match v {
+        Verdict::Hss => {}
+        Verdict::Symmetric => {
+            chart.draw_series(std::iter::once(circ(0.0)))?;
+        }
+        Verdict::Antisymmetric => {
+            chart.draw_series(std::iter::once(tri(0.0)))?;
+        }
+        Verdict::Both => {
+            chart.draw_series(std::iter::once(circ(-0.2)))?;
+            chart.draw_series(std::iter::once(tri(0.2)))?;
+        }
+        Verdict::Neither => {
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(-r, -r), (r, r)], BLACK.stroke_width(w))
+                    + PathElement::new(vec![(-r, r), (r, -r)], BLACK.stroke_width(w)),
+            ))?;
+        }
+        Verdict::NotFound => {
+            chart.draw_series(std::iter::once(Text::new(
+                "?",
+                (x - 0.08, y + 0.18),
+                (FONT, st.px(26.0)).into_font(),
+            )))?;
+        }
+    }
+    Ok(())
+}
+
+impl Drawing for Grid<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let st = Style::for_area(root);
+        let body = crate::plot::split_title(
+            root,
+            Some("Fig. 3 as attractors: stable periodic orbits over the mode of motion"),
+            &st,
+        )?;
+        let (w, _) = body.dim_in_pixel();
+        let (main, bar) = body.split_horizontally(w - st.px(300.0).min(w / 3));
+        let ncol = self.gammas.len();
+        let step = if self.pes.len() > 1 {
+            self.pes[1] - self.pes[0]
+        } else {
+            1.0
+        };
+        let (plo, phi) = (self.pes[0] - 0.5 * step, self.pes[self.pes.len() - 1] + 0.5 * step);
+        let col = |g: f64| self.gammas.iter().position(|x| *x == g).unwrap_or(0) as f64;
+        let mut chart = ChartBuilder::on(&main)
+            .margin(st.margin())
+            .x_label_area_size(st.px(70.0))
+            .y_label_area_size(st.px(80.0))
+            .build_cartesian_2d(-0.5..(ncol as f64 - 0.5), plo..phi)?;
+        let labels: Vec<String> = self.gammas.iter().map(|g| gamma_label(*g)).collect();
+        let fx = |v: &f64| {
+            let i = v.round();
+            if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
+                labels[i as usize].clone()
+            } else {
+                String::new()
+            }
+        };
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("substrate friction γ (kg/s)")
+            .y_desc("Péclet number Pe")
+            .axis_desc_style((FONT, st.label()))
+            .label_style((FONT, st.px(17.0)))
+            .x_label_formatter(&fx)
+            .x_labels(ncol)
+            .y_labels(10)
+            .draw()?;
+        let rect = |r: &Row| {
+            let c = col(r.cell.gamma_kg_s);
+            [(c - 0.5, r.cell.pe - 0.5 * step), (c + 0.5, r.cell.pe + 0.5 * step)]
+        };
+        chart.draw_series(
+            self.rows
+                .iter()
+                .map(|r| Rectangle::new(rect(r), class_color(r.cell.class).filled())),
+        )?;
+        chart.draw_series(
+            self.rows
+                .iter()
+                .map(|r| Rectangle::new(rect(r), WHITE.stroke_width(1))),
+        )?;
+        let rad = st.px(8.0) as i32;
+        for r in self.rows {
+            marker(&mut chart, r.verdict, (col(r.cell.gamma_kg_s), r.cell.pe), rad, &st)?;
+        }
+        chart.draw_series(
+            self.rows
+                .iter()
+                .filter(|r| r.window.as_ref().is_some_and(|w| w.switching))
+                .map(|r| {
+                    let [a, b] = rect(r);
+                    let e = 0.06;
+                    Rectangle::new(
+                        [(a.0 + e, a.1 + e * step), (b.0 - e, b.1 - e * step)],
+                        BLACK.stroke_width(st.px(4.0)),
+                    )
+                }),
+        )?;
+        // Legend.
+        let fs = (FONT, st.legend()).into_font().color(&BLACK);
+        let x0 = st.px(16.0) as i32;
+        let mut y = st.px(40.0) as i32;
+        let sq = st.px(24.0) as i32;
+        bar.draw_text("Fig. 3 class (fill)", &fs, (x0, y))?;
+        y += st.px(32.0) as i32;
+        for c in Class::ALL {
+            if c == Class::BlewUp && !self.rows.iter().any(|r| r.cell.class == c) {
+                continue;
+            }
+            bar.draw(&Rectangle::new([(x0, y), (x0 + sq, y + sq)], class_color(c).filled()))?;
+            bar.draw_text(c.label(), &fs, (x0 + sq + 10, y + 2))?;
+            y += sq + st.px(10.0) as i32;
+        }
+        y += st.px(20.0) as i32;
+        bar.draw_text("stable orbit (marker)", &fs, (x0, y))?;
+        y += st.px(34.0) as i32;
+        let w2 = st.px(2.5);
+        let items = [
+            ("symmetric", 0),
+            ("antisymmetric", 1),
+            ("both (bistable)", 2),
+            ("neither", 3),
+            ("? not found", 4),
+            ("switching in window", 5),
+        ];
+        for (label, k) in items {
+            let c = (x0 + sq / 2, y + sq / 2);
+            match k {
+                0 => {
+                    bar.draw(&Circle::new(c, rad, WHITE.filled()))?;
+                    bar.draw(&Circle::new(c, rad, BLACK.stroke_width(w2)))?;
+                }
+                1 | 2 => {
+                    bar.draw(&Polygon::new(
+                        vec![(c.0, c.1 - rad), (c.0 - rad, c.1 + rad * 4 / 5), (c.0 + rad, c.1 + rad * 4 / 5)],
+                        BLACK.filled(),
+                    ))?;
+                    if k == 2 {
+                        bar.draw(&Circle::new((c.0 - 2 * rad - 4, c.1), rad, BLACK.stroke_width(w2)))?;
+                    }
+                }
+                3 => {
+                    bar.draw(&PathElement::new(
+                        vec![(c.0 - rad, c.1 - rad), (c.0 + rad, c.1 + rad)],
+                        BLACK.stroke_width(w2),
+                    ))?;
+                    bar.draw(&PathElement::new(
+                        vec![(c.0 - rad, c.1 + rad), (c.0 + rad, c.1 - rad)],
+                        BLACK.stroke_width(w2),
+                    ))?;
+                }
+                4 => {}
+                _ => {
+                    bar.draw(&Rectangle::new([(x0, y), (x0 + sq, y + sq)], BLACK.stroke_width(st.px(4.0))))?;
+                }
+            }
+            bar.draw_text(label, &fs, (x0 + sq + 10, y + 2))?;
+            y += sq + st.px(14.0) as i32;
+        }
+        Ok(())
+    }
+}
+
+/// Draw `rows` to `<stem>.png` and `<stem>.svg`.
+pub fn plot(rows: &[Row], stem: &Path) -> Result<(), FigError> {
+    let mut gammas: Vec<f64> = rows.iter().map(|r| r.cell.gamma_kg_s).collect();
+    gammas.sort_by(|a, b| a.total_cmp(b));
+    gammas.dedup();
+    let mut pes: Vec<f64> = rows.iter().map(|r| r.cell.pe).collect();
+    pes.sort_by(|a, b| a.total_cmp(b));
+    pes.dedup();
+    if gammas.is_empty() || pes.is_empty() {
+        return Err(FigError::Plot(format!("{}: no cells to draw", super::ID)));
+    }
+    let g = Grid { rows, gammas, pes };
+    save_png_svg(stem, SIZE, &g).map_err(|e| FigError::Plot(e.to_string()))?;
+    Ok(())
+}

@@ -1,0 +1,214 @@
+//! Is a cell's analysis window stationary? A test on the cached `X(0, t)`
+//! and `U(0, t)` of a Fig. 3 run.
+//!
+//! The window `[t_a, t_b]` is cut into `m` equal sub-windows of length `W`.
+//! In each: the half-amplitude `a_k` (half peak-to-peak of `X(0, t)`) and the
+//! mean speed `s_k` (mean `|U(0, t)|` over the samples). A cell is
+//! **switching** when the first and the last sub-window differ, in `a` or in
+//! `s`, by more than
+//!
+//! ```text
+//!   5 σ + b,    σ = 1.4826 · median_k |q_k - median(q)|   (robust spread of the m values)
+//! ```
+//!
+//! `σ` is the fluctuation level a stationary but irregular signal shows
+//! from sub-window to sub-window (the MAD is insensitive to the few
+//! sub-windows before or after a switch; for `m = 5` and one changed
+//! sub-window it is the spread of the other four). `b` bounds what a
+//! periodic signal of period `T` can show: a mean over `W = kT + r` differs
+//! from the period mean by at most `r·max f / W < T·max|U| / W`, so two
+//! sub-window speeds by `2 T max|U| / W`; a half-amplitude from samples `Δt`
+//! apart misses an extremum by at most `max|U| Δt / 2`, so two by `max|U| Δt`.
+//! `T` is the longest interval between upward crossings of the mean of `X`
+//! in the last sub-window (`W` when there are fewer than two: then the speed
+//! bound is large and only the amplitude can flag a switch).
+//!
+//! The switch time is where the half-amplitude over a sliding window of
+//! length `max(2T, 100 s)` (moved in steps of the samples) first passes the
+//! midpoint between the first and the last sub-window's value.
+
+use serde::{Deserialize, Serialize};
+
+/// Settings of the test (`[transients]` of `figures/scenes/attractors.toml`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Test {
+    /// Sub-windows `m` (≥ 3).
+    pub sub_windows: usize,
+    /// Multiple of the robust spread `σ` a change must exceed.
+    pub sigmas: f64,
+}
+
+/// The test's numbers for one series.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stationarity {
+    /// Half-amplitude of `X(0, t)` per sub-window (µm).
+    pub amplitude_um: Vec<f64>,
+    /// Mean `|U(0, t)|` per sub-window (µm/s).
+    pub speed_um_s: Vec<f64>,
+    /// Robust spread of the half-amplitudes (µm).
+    pub sigma_amplitude_um: f64,
+    /// Robust spread of the speeds (µm/s).
+    pub sigma_speed_um_s: f64,
+    /// Periodic-signal bound `b` for the half-amplitudes (µm).
+    pub bound_amplitude_um: f64,
+    /// Periodic-signal bound `b` for the speeds (µm/s).
+    pub bound_speed_um_s: f64,
+    /// Longest interval between upward mean crossings of `X` in the last sub-window (s).
+    pub period_estimate_s: f64,
+    /// First and last sub-window differ beyond `5σ + b`.
+    pub switching: bool,
+    /// Where the sliding half-amplitude passes the midpoint (s; switching cells).
+    pub switch_time_s: Option<f64>,
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(|a, b| a.total_cmp(b));
+    let k = s.len();
+    if k == 0 {
+        return f64::NAN;
+    }
+    if k % 2 == 1 {
+        s[k / 2]
+    } else {
+        0.5 * (s[k / 2 - 1] + s[k / 2])
+    }
+}
+
+/// `1.4826 · MAD` (the standard deviation for normal data).
+pub fn robust_spread(v: &[f64]) -> f64 {
+    let m = median(v);
+    let dev: Vec<f64> = v.iter().map(|x| (x - m).abs()).collect();
+    1.4826 * median(&dev)
+}
+
+/// Half peak-to-peak of `x`.
+pub fn half_range(x: &[f64]) -> f64 {
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if lo.is_finite() {
+        0.5 * (hi - lo)
+    } else {
+        f64::NAN
+    }
+}
+
+/// Longest interval between upward crossings of the mean of `x` (s); the
+/// span of `t` if there are fewer than two crossings.
+fn period_estimate(t: &[f64], x: &[f64]) -> f64 {
+    let span = t.last().unwrap_or(&0.0) - t.first().unwrap_or(&0.0);
+    let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
+    let mut ups = Vec::new();
+    for k in 1..x.len() {
+        let (a, b) = (x[k - 1] - mean, x[k] - mean);
+        if a < 0.0 && b >= 0.0 {
+            ups.push(t[k - 1] + (t[k] - t[k - 1]) * a / (a - b));
+        }
+    }
+    if ups.len() < 2 {
+        return span;
+    }
+    ups.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
+}
+
+/// The first time (window centre, s) at or after `t_from` where the half
+/// range of `x` over a sliding window of `len_s` passes `level` (from below
+/// if `rising`, else from above).
+pub fn crossing_time(
+    t: &[f64],
+    x: &[f64],
+    t_from: f64,
+    len_s: f64,
+    level: f64,
+    rising: bool,
+) -> Option<f64> {
+    let a0 = t.iter().position(|&v| v >= t_from)?;
+    let mut b = a0;
+    for a in a0..t.len() {
+        while b < t.len() && t[b] - t[a] < len_s {
+            b += 1;
+        }
+        if b >= t.len() {
+            return None;
+        }
+        let h = half_range(&x[a..=b]);
+        if (rising && h >= level) || (!rising && h <= level) {
+            return Some(0.5 * (t[a] + t[b]));
+        }
+    }
+    None
+}
+
+/// The test on samples `t` (s, increasing, uniform), `x` = `X(0, t)` (µm),
+/// `v` = `U(0, t)` (µm/s) over `[t_a, t_b]`. `None` if the window holds
+/// fewer than `2 m` samples.
+pub fn stationarity(
+    t: &[f64],
+    x: &[f64],
+    v: &[f64],
+    t_a: f64,
+    t_b: f64,
+    test: &Test,
+) -> Option<Stationarity> {
+    let idx: Vec<usize> = (0..t.len())
+        .filter(|&k| t[k] >= t_a && t[k] <= t_b)
+        .collect();
+    let m = test.sub_windows.max(3);
+    if idx.len() < 2 * m {
+        return None;
+    }
+    let (i0, i1) = (idx[0], idx[idx.len() - 1] + 1);
+    let (tw, xw, vw) = (&t[i0..i1], &x[i0..i1], &v[i0..i1]);
+    let w = (t_b - t_a) / m as f64;
+    let (mut amp, mut spd) = (Vec::new(), Vec::new());
+    for k in 0..m {
+        let (lo, hi) = (t_a + k as f64 * w, t_a + (k + 1) as f64 * w);
+        let sel: Vec<usize> = (0..tw.len())
+            .filter(|&j| tw[j] >= lo && (tw[j] < hi || (k + 1 == m && tw[j] <= hi)))
+            .collect();
+        let xs: Vec<f64> = sel.iter().map(|&j| xw[j]).collect();
+        let vs: Vec<f64> = sel.iter().map(|&j| vw[j].abs()).collect();
+        amp.push(half_range(&xs));
+        spd.push(vs.iter().sum::<f64>() / vs.len().max(1) as f64);
+    }
+    let dt = if tw.len() > 1 { tw[1] - tw[0] } else { 0.0 };
+    let vmax = vw.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let last: Vec<usize> = (0..tw.len()).filter(|&j| tw[j] >= t_b - w).collect();
+    let period = period_estimate(
+        &last.iter().map(|&j| tw[j]).collect::<Vec<f64>>(),
+        &last.iter().map(|&j| xw[j]).collect::<Vec<f64>>(),
+    );
+    let (sa, ss) = (robust_spread(&amp), robust_spread(&spd));
+    let (ba, bs) = (vmax * dt, 2.0 * period * vmax / w);
+    let da = (amp[m - 1] - amp[0]).abs();
+    let ds = (spd[m - 1] - spd[0]).abs();
+    let switching = da > test.sigmas * sa + ba || ds > test.sigmas * ss + bs;
+    let switch_time_s = switching
+        .then(|| {
+            let level = 0.5 * (amp[0] + amp[m - 1]);
+            crossing_time(
+                tw,
+                xw,
+                t_a,
+                (2.0 * period).max(100.0),
+                level,
+                amp[m - 1] > amp[0],
+            )
+        })
+        .flatten();
+    Some(Stationarity {
+        amplitude_um: amp,
+        speed_um_s: spd,
+        sigma_amplitude_um: sa,
+        sigma_speed_um_s: ss,
+        bound_amplitude_um: ba,
+        bound_speed_um_s: bs,
+        period_estimate_s: period,
+        switching,
+        switch_time_s,
+    })
+}

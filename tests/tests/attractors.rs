@@ -1,0 +1,134 @@
+//! The `attractors` target's pieces: the window stationarity test on
+//! synthetic series (one that switches, two that do not), and the orbit
+//! search on three cells of the γ = 1e-5 row at Fig. 3's resolution
+//! (N 48, dt 0.1 s), whose verdicts the `bifurcation` target fixes
+//! independently: there (N 32, dt 0.05 s) the symmetric orbit is stable for
+//! 6.548703 < Pe < 7.39205 and the antisymmetric one over its whole computed
+//! range 5.16–7.38, so Pe 6 and 6.5 must be `antisymmetric` and Pe 7 `both`.
+//! The nearest boundary is 0.049 in Pe from Pe 6.5, where the symmetric
+//! orbit's antisymmetric |μ| is 1.0157 (N 48): a margin of 1.6e-2 against a
+//! discretisation effect on |μ| of ~4e-5 (third order in dt: ≤ 4e-6 from dt
+//! 0.05 to 0.025, `orbit_floquet.rs`, so ≲ 8 · 4.6e-6 at dt 0.1) and of
+//! ~1e-4 from N 32 to 48.
+
+use figures::figs::attractors::orbits::{row_class, Newton, RowCell, Status};
+use figures::figs::attractors::verdict::{verdict, Verdict};
+use figures::figs::attractors::window::{stationarity, Test};
+use solver::orbit::Branch;
+use std::f64::consts::PI;
+
+const TEST: Test = Test {
+    sub_windows: 5,
+    sigmas: 5.0,
+};
+
+/// `X(0, t)` and `U = dX/dt` sampled every second on `[0, 10000]` s.
+fn series(x: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..=10000).map(|k| k as f64).collect();
+    let xs: Vec<f64> = t.iter().map(|&s| x(s)).collect();
+    let h = 1e-3;
+    let vs: Vec<f64> = t.iter().map(|&s| (x(s + h) - x(s - h)) / (2.0 * h)).collect();
+    (t, xs, vs)
+}
+
+#[test]
+fn a_symmetric_to_antisymmetric_switch_at_6000_s_is_found_and_placed() {
+    // Like γ = 0, Pe 6: 13 µm at the symmetric period 26.6 s, then 44 µm at
+    // the antisymmetric period 98 s, switching over ~100 s around 6000 s.
+    let x = |t: f64| {
+        let s = 0.5 * (1.0 + ((t - 6000.0) / 50.0).tanh());
+        (1.0 - s) * 13.0 * (2.0 * PI * t / 26.6).sin() + s * 44.0 * (2.0 * PI * t / 98.0).sin()
+    };
+    let (t, xs, vs) = series(x);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(st.switching, "{st:?}");
+    assert!((st.amplitude_um[0] - 13.0).abs() < 0.5, "{st:?}");
+    assert!((st.amplitude_um[4] - 44.0).abs() < 0.5, "{st:?}");
+    // The sliding window (2 T = 196 s) reports its centre: the midpoint
+    // 28.5 µm is passed within one window length of 6000 s.
+    let ts = st.switch_time_s.unwrap();
+    assert!((ts - 6000.0).abs() <= 2.0 * 98.0, "{ts}");
+}
+
+#[test]
+fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
+    // Quasi-periodic: two incommensurate periods.
+    let q = |t: f64| 40.0 * (2.0 * PI * t / 98.0).sin() + 8.0 * (2.0 * PI * t / (98.0 * 2f64.sqrt())).sin();
+    let (t, xs, vs) = series(q);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(!st.switching, "{st:?}");
+    // Irregular: a new amplitude in [30, 50] µm every period (a fixed LCG),
+    // stationary in distribution.
+    let amps: Vec<f64> = {
+        let mut s: u64 = 12345;
+        (0..200)
+            .map(|_| {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                30.0 + 20.0 * ((s >> 11) as f64 / (1u64 << 53) as f64)
+            })
+            .collect()
+    };
+    let irr = move |t: f64| {
+        let k = (t / 60.0).floor() as usize;
+        let f = t / 60.0 - k as f64;
+        // Smooth blend between consecutive periods' amplitudes.
+        let a = amps[k % 200] + (amps[(k + 1) % 200] - amps[k % 200]) * f * f * (3.0 - 2.0 * f);
+        a * (2.0 * PI * t / 60.0).sin()
+    };
+    let (t, xs, vs) = series(irr);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(!st.switching, "{st:?}");
+}
+
+#[test]
+fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
+    let cells: Vec<RowCell> = [6.0, 6.5, 7.0]
+        .iter()
+        .map(|&pe| RowCell {
+            pe,
+            n: 48,
+            dt_s: 0.1,
+            unstable: true,
+        })
+        .collect();
+    let nw = Newton {
+        tol: 1e-10,
+        max_iterations: 12,
+    };
+    let sym = row_class(1e-5, Branch::Symmetric, &cells, &nw);
+    let anti = row_class(1e-5, Branch::Antisymmetric, &cells, &nw);
+    for (k, want) in [Verdict::Antisymmetric, Verdict::Antisymmetric, Verdict::Both]
+        .into_iter()
+        .enumerate()
+    {
+        let (v, complete) = verdict(&sym[k], &anti[k]);
+        assert!(complete, "Pe {}: {:?} {:?}", cells[k].pe, sym[k], anti[k]);
+        assert_eq!(v, want, "Pe {}: {:?} {:?}", cells[k].pe, sym[k], anti[k]);
+        for o in [&sym[k], &anti[k]] {
+            assert!(o.residual.unwrap() <= nw.tol, "{o:?}");
+        }
+    }
+    // The first cell comes from the Hopf continuation, the others from
+    // their neighbours.
+    assert_eq!(sym[0].seed, "hopf_continuation");
+    assert_ne!(sym[2].seed, "hopf_continuation");
+    // Pe 6: the symmetric orbit's antisymmetric exponent is Fig. 1's
+    // transition exponent λ = 6.106e-3 1/s (target `transition`, N 48,
+    // dt 0.05 s, quoted to ±5e-7); at dt 0.1 |μ| moves by ≲ 4e-5 (see the
+    // module doc), λ = ln|μ|/T by ≲ 4e-5 / 26.6 s = 1.5e-6 1/s.
+    let lam = sym[0].exponent_anti_1_s.unwrap();
+    assert!((lam - 6.106e-3).abs() < 2.5e-6, "λ = {lam}");
+    // Pe 6: the antisymmetric orbit is Fig. 1's saturated regular motion
+    // (tests/expected/fig1.toml: T_as = 98.38490511863074 s, half-amplitude
+    // 43.39645778122659 µm, both at N 48 with error estimates ≤ 1.6e-6).
+    // The orbit is of the map at dt 0.1 s: the period moved by 1.8e-5 s
+    // from dt 0.05 to 0.025 (third order), so by ≲ 8 · 2.1e-5 = 1.7e-4 s at
+    // dt 0.1: bound 1e-3 s. The half-amplitude moves alike (relative 1.7e-6,
+    // 7e-5 µm) plus the step-sampled extremum, ≤ |X''| h² / 8 ≈ 0.17 · 0.01 / 8
+    // = 2e-4 µm: bound 2e-3 µm.
+    let t_as = anti[0].period_s.unwrap();
+    assert!((t_as - 98.38490511863074).abs() < 1e-3, "T_as = {t_as}");
+    let a = anti[0].position_amplitude_um.unwrap();
+    assert!((a - 43.39645778122659).abs() < 2e-3, "amplitude {a}");
+    assert_eq!(sym[1].status, Status::Unstable);
+}
