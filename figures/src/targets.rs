@@ -5,7 +5,8 @@
 
 use crate::figs::common::{Ctx, FigError, Outcome};
 use crate::figs::{
-    appendix_b, attractors, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity, transition, FIGURES,
+    appendix_b, attractors, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity,
+    transition, FIGURES, STANDALONE,
 };
 use std::time::Instant;
 
@@ -27,7 +28,7 @@ pub fn build_target(id: &str, ctx: &Ctx) -> Result<Outcome, FigError> {
         sensitivity::ID => sensitivity::build(ctx),
         REPORT => report::build(),
         other => {
-            let mut known: Vec<&str> = FIGURES.iter().map(|f| f.id).collect();
+            let mut known: Vec<&str> = FIGURES.iter().chain(STANDALONE).map(|f| f.id).collect();
             known.push(REPORT);
             Err(FigError::Other(format!(
                 "unknown figure target `{other}` (known: {})",

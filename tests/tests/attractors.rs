@@ -27,7 +27,10 @@ fn series(x: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let t: Vec<f64> = (0..=10000).map(|k| k as f64).collect();
     let xs: Vec<f64> = t.iter().map(|&s| x(s)).collect();
     let h = 1e-3;
-    let vs: Vec<f64> = t.iter().map(|&s| (x(s + h) - x(s - h)) / (2.0 * h)).collect();
+    let vs: Vec<f64> = t
+        .iter()
+        .map(|&s| (x(s + h) - x(s - h)) / (2.0 * h))
+        .collect();
     (t, xs, vs)
 }
 
@@ -42,8 +45,11 @@ fn a_symmetric_to_antisymmetric_switch_at_6000_s_is_found_and_placed() {
     let (t, xs, vs) = series(x);
     let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
     assert!(st.switching, "{st:?}");
-    assert!((st.amplitude_um[0] - 13.0).abs() < 0.5, "{st:?}");
-    assert!((st.amplitude_um[4] - 44.0).abs() < 0.5, "{st:?}");
+    // The first sub-window [5000, 6000) holds the symmetric phase and the
+    // first half of the blend (up to 13 + 44 / 2 µm), the last the saturated
+    // 44 µm (sampled at 1 s: within max|U| Δt / 2 = 1.4 µm).
+    assert!(st.amplitude_um[0] < 13.0 + 22.0, "{st:?}");
+    assert!((st.amplitude_um[4] - 44.0).abs() < 1.5, "{st:?}");
     // The sliding window (2 T = 196 s) reports its centre: the midpoint
     // 28.5 µm is passed within one window length of 6000 s.
     let ts = st.switch_time_s.unwrap();
@@ -53,7 +59,9 @@ fn a_symmetric_to_antisymmetric_switch_at_6000_s_is_found_and_placed() {
 #[test]
 fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
     // Quasi-periodic: two incommensurate periods.
-    let q = |t: f64| 40.0 * (2.0 * PI * t / 98.0).sin() + 8.0 * (2.0 * PI * t / (98.0 * 2f64.sqrt())).sin();
+    let q = |t: f64| {
+        40.0 * (2.0 * PI * t / 98.0).sin() + 8.0 * (2.0 * PI * t / (98.0 * 2f64.sqrt())).sin()
+    };
     let (t, xs, vs) = series(q);
     let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
     assert!(!st.switching, "{st:?}");
@@ -63,7 +71,9 @@ fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
         let mut s: u64 = 12345;
         (0..200)
             .map(|_| {
-                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 30.0 + 20.0 * ((s >> 11) as f64 / (1u64 << 53) as f64)
             })
             .collect()
@@ -97,9 +107,13 @@ fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
     };
     let sym = row_class(1e-5, Branch::Symmetric, &cells, &nw);
     let anti = row_class(1e-5, Branch::Antisymmetric, &cells, &nw);
-    for (k, want) in [Verdict::Antisymmetric, Verdict::Antisymmetric, Verdict::Both]
-        .into_iter()
-        .enumerate()
+    for (k, want) in [
+        Verdict::Antisymmetric,
+        Verdict::Antisymmetric,
+        Verdict::Both,
+    ]
+    .into_iter()
+    .enumerate()
     {
         let (v, complete) = verdict(&sym[k], &anti[k]);
         assert!(complete, "Pe {}: {:?} {:?}", cells[k].pe, sym[k], anti[k]);

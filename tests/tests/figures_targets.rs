@@ -9,7 +9,7 @@
 //! `data/README.md`; the report lists every claim.
 
 use figures::figs::common::{Ctx, Outcome, DATA_DIR_ENV, FIGURE_DIR_ENV, REPORT_ENV};
-use figures::figs::{report, FIGURES};
+use figures::figs::{report, FIGURES, STANDALONE};
 use figures::io::read_parquet;
 use figures::targets::build_target;
 use porodrop_tests::assert_numbers;
@@ -116,7 +116,7 @@ fn appendix_b_key_numbers() {
 fn every_claim_of_a_built_target_is_answered() {
     let b = built();
     let claims = report::load_claims().unwrap();
-    let registered: Vec<&str> = FIGURES.iter().map(|f| f.id).collect();
+    let registered: Vec<&str> = FIGURES.iter().chain(STANDALONE).map(|f| f.id).collect();
     let mut checked = 0;
     for c in &claims.claim {
         assert!(

@@ -13,8 +13,8 @@
 //! threads); a job is sequential and its numbers do not depend on the
 //! thread count. Each job is cached as JSON under
 //! `<data root>/cache/attractors/<key>.json`, `key` = SHA-256 of the row's
-//! cells (Pe, N, dt, HSS stability), the Newton settings, the source of
-//! [`orbits`] and the solver version and revision.
+//! cells (Pe, N, dt, HSS stability), the Newton settings, [`ROW_VERSION`]
+//! and the solver version and revision.
 //!
 //! Claim `fig3.pe65_rest` ([`pe65`]): for the cells `γ ≤ 1e-5` at Pe 6.5, the
 //! symmetric orbit's leading antisymmetric exponent `λ`, the escape time
@@ -64,16 +64,22 @@ pub struct Config {
 impl Config {
     /// Parse and check.
     pub fn from_toml(text: &str) -> Result<Self, FigError> {
-        let c: Config =
-            toml::from_str(text).map_err(|e| FigError::Other(format!("{ID}: {e}")))?;
+        let c: Config = toml::from_str(text).map_err(|e| FigError::Other(format!("{ID}: {e}")))?;
         let bad = |m: &str| Err(FigError::Other(format!("{ID} config: {m}")));
         if !(c.orbit.tol > 0.0 && c.orbit.tol < 1e-3) || c.orbit.max_iterations == 0 {
             return bad("orbit.tol must lie in (0, 1e-3) and orbit.max_iterations be >= 1");
         }
-        if c.transients.sub_windows < 3 || !(c.transients.sigmas > 0.0) {
+        if c.transients.sub_windows < 3
+            || c.transients.sigmas.is_nan()
+            || c.transients.sigmas <= 0.0
+        {
             return bad("transients.sub_windows must be >= 3 and transients.sigmas > 0");
         }
-        if c.pe65.seed_amplitudes.iter().any(|a| !(*a > 0.0 && *a < 1.0)) {
+        if c.pe65
+            .seed_amplitudes
+            .iter()
+            .any(|a| !(*a > 0.0 && *a < 1.0))
+        {
             return bad("pe65.seed_amplitudes must lie in (0, 1)");
         }
         Ok(c)
@@ -101,6 +107,11 @@ pub struct RowRun {
     pub wall_s: f64,
 }
 
+/// Version of what [`orbits::row_class`] computes: part of every job's key.
+/// Bump it with any change of `orbits.rs` that can change a number (the
+/// solver's own changes are in the key through its revision hash).
+pub const ROW_VERSION: &str = "porodrop attractors row v1";
+
 /// Cache key of one job.
 pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> String {
     let mut parts = format!("gamma {gamma:e} branch {}\n{nw:?}\n", branch.name());
@@ -109,7 +120,10 @@ pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> St
     }
     fig3::solver_keyed_hash(
         "porodrop attractors row v1",
-        &[parts.as_bytes(), include_str!("attractors/orbits.rs").as_bytes()],
+        &[
+            parts.as_bytes(),
+            include_str!("attractors/orbits.rs").as_bytes(),
+        ],
     )
 }
 
@@ -164,7 +178,11 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let cfg = Config::load()?;
     let f3 = fig3::Config::load()?;
     let mut cells3 = fig3_rows(ctx)?;
-    cells3.sort_by(|a, b| (a.gamma_kg_s, a.pe).partial_cmp(&(b.gamma_kg_s, b.pe)).unwrap());
+    cells3.sort_by(|a, b| {
+        (a.gamma_kg_s, a.pe)
+            .partial_cmp(&(b.gamma_kg_s, b.pe))
+            .unwrap()
+    });
     let mut gammas: Vec<f64> = cells3.iter().map(|r| r.gamma_kg_s).collect();
     gammas.dedup();
     let row_cells = |g: f64| -> Vec<RowCell> {
@@ -221,7 +239,12 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     for (gi, &g) in gammas.iter().enumerate() {
         let here: Vec<&fig3::CellResult> = cells3.iter().filter(|r| r.gamma_kg_s == g).collect();
         for (k, c3) in here.iter().enumerate() {
-            let pick = |anti: bool| by_job.get(&(gi, anti)).and_then(|r| r.orbits.get(k)).cloned();
+            let pick = |anti: bool| {
+                by_job
+                    .get(&(gi, anti))
+                    .and_then(|r| r.orbits.get(k))
+                    .cloned()
+            };
             let (sym, anti) = match (pick(false), pick(true)) {
                 (Some(s), Some(a)) => (s, a),
                 _ => return Err(FigError::Other(format!("{ID}: row γ {g:e} is short"))),

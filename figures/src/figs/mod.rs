@@ -65,11 +65,14 @@ pub const FIGURES: &[FigureTarget] = &[
         caption: "Fig. 1's transition time against the seeded antisymmetric amplitude, predicted by the symmetric orbit's leading antisymmetric Floquet exponent",
     },
     FigureTarget {
-        id: attractors::ID,
-        caption: "Fig. 3's cells as attractors: which of the symmetric and antisymmetric periodic orbits is stable at each cell, and the cells still switching inside the analysis window",
-    },
-    FigureTarget {
         id: sensitivity::ID,
         caption: "Not a paper figure: elasticities of the key numbers in the Appendix C parameters, the single-parameter fix of each differing claim, the model variants",
     },
 ];
+
+/// Targets `cargo xtask figures` does not run (too costly cold for its
+/// budget; each is cached and built by `cargo xtask <id>`).
+pub const STANDALONE: &[FigureTarget] = &[FigureTarget {
+    id: attractors::ID,
+    caption: "Fig. 3's cells as attractors: which of the symmetric and antisymmetric periodic orbits is stable at each cell, and the cells still switching inside the analysis window",
+}];

@@ -48,7 +48,10 @@ fn marker<DB: DrawingBackend>(
     let tri = |dx: f64| {
         let c = (x + dx, y);
         EmptyElement::at(c)
-            + Polygon::new(vec![(0, -r), (-r, r * 4 / 5), (r, r * 4 / 5)], BLACK.filled())
+            + Polygon::new(
+                vec![(0, -r), (-r, r * 4 / 5), (r, r * 4 / 5)],
+                BLACK.filled(),
+            )
     };
     let circ = |dx: f64| {
         EmptyElement::at((x + dx, y))
@@ -101,7 +104,10 @@ impl Drawing for Grid<'_> {
         } else {
             1.0
         };
-        let (plo, phi) = (self.pes[0] - 0.5 * step, self.pes[self.pes.len() - 1] + 0.5 * step);
+        let (plo, phi) = (
+            self.pes[0] - 0.5 * step,
+            self.pes[self.pes.len() - 1] + 0.5 * step,
+        );
         let col = |g: f64| self.gammas.iter().position(|x| *x == g).unwrap_or(0) as f64;
         let mut chart = ChartBuilder::on(&main)
             .margin(st.margin())
@@ -130,7 +136,10 @@ impl Drawing for Grid<'_> {
             .draw()?;
         let rect = |r: &Row| {
             let c = col(r.cell.gamma_kg_s);
-            [(c - 0.5, r.cell.pe - 0.5 * step), (c + 0.5, r.cell.pe + 0.5 * step)]
+            [
+                (c - 0.5, r.cell.pe - 0.5 * step),
+                (c + 0.5, r.cell.pe + 0.5 * step),
+            ]
         };
         chart.draw_series(
             self.rows
@@ -144,7 +153,13 @@ impl Drawing for Grid<'_> {
         )?;
         let rad = st.px(8.0) as i32;
         for r in self.rows {
-            marker(&mut chart, r.verdict, (col(r.cell.gamma_kg_s), r.cell.pe), rad, &st)?;
+            marker(
+                &mut chart,
+                r.verdict,
+                (col(r.cell.gamma_kg_s), r.cell.pe),
+                rad,
+                &st,
+            )?;
         }
         chart.draw_series(
             self.rows
@@ -170,7 +185,10 @@ impl Drawing for Grid<'_> {
             if c == Class::BlewUp && !self.rows.iter().any(|r| r.cell.class == c) {
                 continue;
             }
-            bar.draw(&Rectangle::new([(x0, y), (x0 + sq, y + sq)], class_color(c).filled()))?;
+            bar.draw(&Rectangle::new(
+                [(x0, y), (x0 + sq, y + sq)],
+                class_color(c).filled(),
+            ))?;
             bar.draw_text(c.label(), &fs, (x0 + sq + 10, y + 2))?;
             y += sq + st.px(10.0) as i32;
         }
@@ -195,11 +213,19 @@ impl Drawing for Grid<'_> {
                 }
                 1 | 2 => {
                     bar.draw(&Polygon::new(
-                        vec![(c.0, c.1 - rad), (c.0 - rad, c.1 + rad * 4 / 5), (c.0 + rad, c.1 + rad * 4 / 5)],
+                        vec![
+                            (c.0, c.1 - rad),
+                            (c.0 - rad, c.1 + rad * 4 / 5),
+                            (c.0 + rad, c.1 + rad * 4 / 5),
+                        ],
                         BLACK.filled(),
                     ))?;
                     if k == 2 {
-                        bar.draw(&Circle::new((c.0 - 2 * rad - 4, c.1), rad, BLACK.stroke_width(w2)))?;
+                        bar.draw(&Circle::new(
+                            (c.0 - 2 * rad - 4, c.1),
+                            rad,
+                            BLACK.stroke_width(w2),
+                        ))?;
                     }
                 }
                 3 => {
@@ -214,7 +240,10 @@ impl Drawing for Grid<'_> {
                 }
                 4 => {}
                 _ => {
-                    bar.draw(&Rectangle::new([(x0, y), (x0 + sq, y + sq)], BLACK.stroke_width(st.px(4.0))))?;
+                    bar.draw(&Rectangle::new(
+                        [(x0, y), (x0 + sq, y + sq)],
+                        BLACK.stroke_width(st.px(4.0)),
+                    ))?;
                 }
             }
             bar.draw_text(label, &fs, (x0 + sq + 10, y + 2))?;

@@ -213,13 +213,16 @@ fn regrid(from: &Model, to: &Model, x: &[f64]) -> Vec<f64> {
     out
 }
 
+/// A Newton guess: state, period (s), how it was made.
+type Guess = (Vec<f64>, f64, &'static str);
+
 /// The orbit guesses for `cell` from the chain, best first.
 fn guesses(
     gamma: f64,
     cell: &RowCell,
     model: &Model,
     prev: &[Prev],
-) -> Result<Vec<(Vec<f64>, f64, &'static str)>, solver::Error> {
+) -> Result<Vec<Guess>, solver::Error> {
     let last = prev.last().expect("called with a chain");
     let mut out = Vec::new();
     if last.n != cell.n {

@@ -53,7 +53,11 @@ pub fn gamma_tag(g: f64) -> String {
 }
 
 /// When the run switched from the symmetric oscillation (s), if it did.
-pub fn switch_time(run: &CellRun, sym_amplitude_um: f64, anti_period_s: Option<f64>) -> Option<f64> {
+pub fn switch_time(
+    run: &CellRun,
+    sym_amplitude_um: f64,
+    anti_period_s: Option<f64>,
+) -> Option<f64> {
     let t_end = *run.t_s.last()?;
     let last: Vec<f64> = run
         .t_s
@@ -63,7 +67,7 @@ pub fn switch_time(run: &CellRun, sym_amplitude_um: f64, anti_period_s: Option<f
         .map(|(_, x)| *x)
         .collect();
     let fin = half_range(&last);
-    if !(fin > 2.0 * sym_amplitude_um) {
+    if fin.is_nan() || fin <= 2.0 * sym_amplitude_um {
         return None;
     }
     let len = (2.0 * anti_period_s.unwrap_or(50.0)).max(100.0);

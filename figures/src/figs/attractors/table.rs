@@ -63,7 +63,9 @@ pub fn frame(rows: &[Row]) -> Result<DataFrame, FigError> {
         Column::new("pe".into(), f(&|r| r.cell.pe)),
         Column::new(
             "beyond_paper".into(),
-            rows.iter().map(|r| r.cell.beyond_paper).collect::<Vec<bool>>(),
+            rows.iter()
+                .map(|r| r.cell.beyond_paper)
+                .collect::<Vec<bool>>(),
         ),
         Column::new(
             "n".into(),
@@ -76,11 +78,16 @@ pub fn frame(rows: &[Row]) -> Result<DataFrame, FigError> {
                 .map(|r| r.cell.class.label())
                 .collect::<Vec<&str>>(),
         ),
-        Column::new("fig3_mean_speed_um_s".into(), o(&|r| r.cell.mean_speed_um_s)),
+        Column::new(
+            "fig3_mean_speed_um_s".into(),
+            o(&|r| r.cell.mean_speed_um_s),
+        ),
         Column::new("fig3_amplitude_um".into(), o(&|r| r.cell.amplitude_um)),
         Column::new(
             "verdict".into(),
-            rows.iter().map(|r| r.verdict.label()).collect::<Vec<&str>>(),
+            rows.iter()
+                .map(|r| r.verdict.label())
+                .collect::<Vec<&str>>(),
         ),
         Column::new(
             "verdict_complete".into(),

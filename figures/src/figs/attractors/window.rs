@@ -8,14 +8,21 @@
 //! `s`, by more than
 //!
 //! ```text
-//!   5 σ + b,    σ = 1.4826 · median_k |q_k - median(q)|   (robust spread of the m values)
+//!   k σ + b,    σ = 1.4826 · median_j |q_j - median(q)|   (robust spread of the m values)
 //! ```
+//!
+//! (`k` = `sigmas`, 5; `m` = `sub_windows`, 5, in `figures/scenes/attractors.toml`).
 //!
 //! `σ` is the fluctuation level a stationary but irregular signal shows
 //! from sub-window to sub-window (the MAD is insensitive to the few
 //! sub-windows before or after a switch; for `m = 5` and one changed
-//! sub-window it is the spread of the other four). `b` bounds what a
-//! periodic signal of period `T` can show: a mean over `W = kT + r` differs
+//! sub-window it is the spread of the other four). For a stationary normal
+//! fluctuation the difference of two sub-windows (sd `√2 σ`) exceeds `5σ`
+//! with probability 4e-4; but a MAD of 5 values can be off by a factor ~2,
+//! so an irregular cell can still be flagged by chance (the weak point of
+//! the test; the flagged cells are listed with their numbers to be judged).
+//!
+//! `b` bounds what a periodic signal of period `T` can show: a mean over `W = kT + r` differs
 //! from the period mean by at most `r·max f / W < T·max|U| / W`, so two
 //! sub-window speeds by `2 T max|U| / W`; a half-amplitude from samples `Δt`
 //! apart misses an extremum by at most `max|U| Δt / 2`, so two by `max|U| Δt`.
@@ -56,7 +63,7 @@ pub struct Stationarity {
     pub bound_speed_um_s: f64,
     /// Longest interval between upward mean crossings of `X` in the last sub-window (s).
     pub period_estimate_s: f64,
-    /// First and last sub-window differ beyond `5σ + b`.
+    /// First and last sub-window differ beyond `kσ + b`.
     pub switching: bool,
     /// Where the sliding half-amplitude passes the midpoint (s; switching cells).
     pub switch_time_s: Option<f64>,
