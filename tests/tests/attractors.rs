@@ -9,11 +9,13 @@
 //! orbit's antisymmetric |μ| is 1.0157 (N 48): a margin of 1.6e-2 against a
 //! discretisation effect on |μ| of ~4e-5 (third order in dt: ≤ 4e-6 from dt
 //! 0.05 to 0.025, `orbit_floquet.rs`, so ≲ 8 · 4.6e-6 at dt 0.1) and of
-//! ~1e-4 from N 32 to 48.
+//! ~1e-4 from N 32 to 48. The orbit test costs about 2.5 min of CPU and is
+//! `#[ignore]`d (run it with `--ignored`).
 
 use figures::figs::attractors::orbits::{row_class, Newton, RowCell, Status};
 use figures::figs::attractors::verdict::{verdict, Verdict};
 use figures::figs::attractors::window::{stationarity, Test};
+use porodrop_tests::assert_numbers;
 use solver::orbit::Branch;
 use std::f64::consts::PI;
 
@@ -90,7 +92,10 @@ fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
     assert!(!st.switching, "{st:?}");
 }
 
+/// About 2.5 min of CPU (two continuations from the Hopf points at N 48 and
+/// four shots): `cargo test -p porodrop-tests --test attractors -- --ignored`.
 #[test]
+#[ignore = "about 2.5 min CPU: run with --ignored"]
 fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
     let cells: Vec<RowCell> = [6.0, 6.5, 7.0]
         .iter()
@@ -127,22 +132,21 @@ fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
     assert_eq!(sym[0].seed, "hopf_continuation");
     assert_ne!(sym[2].seed, "hopf_continuation");
     // Pe 6: the symmetric orbit's antisymmetric exponent is Fig. 1's
-    // transition exponent λ = 6.106e-3 1/s (target `transition`, N 48,
-    // dt 0.05 s, quoted to ±5e-7); at dt 0.1 |μ| moves by ≲ 4e-5 (see the
-    // module doc), λ = ln|μ|/T by ≲ 4e-5 / 26.6 s = 1.5e-6 1/s.
-    let lam = sym[0].exponent_anti_1_s.unwrap();
-    assert!((lam - 6.106e-3).abs() < 2.5e-6, "λ = {lam}");
-    // Pe 6: the antisymmetric orbit is Fig. 1's saturated regular motion
-    // (tests/expected/fig1.toml: T_as = 98.38490511863074 s, half-amplitude
-    // 43.39645778122659 µm, both at N 48 with error estimates ≤ 1.6e-6).
-    // The orbit is of the map at dt 0.1 s: the period moved by 1.8e-5 s
-    // from dt 0.05 to 0.025 (third order), so by ≲ 8 · 2.1e-5 = 1.7e-4 s at
-    // dt 0.1: bound 1e-3 s. The half-amplitude moves alike (relative 1.7e-6,
-    // 7e-5 µm) plus the step-sampled extremum, ≤ |X''| h² / 8 ≈ 0.17 · 0.01 / 8
-    // = 2e-4 µm: bound 2e-3 µm.
-    let t_as = anti[0].period_s.unwrap();
-    assert!((t_as - 98.38490511863074).abs() < 1e-3, "T_as = {t_as}");
-    let a = anti[0].position_amplitude_um.unwrap();
-    assert!((a - 43.39645778122659).abs() < 2e-3, "amplitude {a}");
+    // transition exponent, the antisymmetric orbit Fig. 1's saturated motion
+    // (references and tolerances in tests/expected/attractors.toml).
+    let mut ours = std::collections::BTreeMap::new();
+    let mut put = |k: &str, v: Option<f64>| {
+        ours.insert(k.to_string(), v.unwrap_or(f64::NAN));
+    };
+    put(
+        "pe6_symmetric_orbit_antisymmetric_exponent_1_s",
+        sym[0].exponent_anti_1_s,
+    );
+    put("pe6_antisymmetric_orbit_period_s", anti[0].period_s);
+    put(
+        "pe6_antisymmetric_orbit_amplitude_um",
+        anti[0].position_amplitude_um,
+    );
+    assert_eq!(assert_numbers("attractors", &ours), 3);
     assert_eq!(sym[1].status, Status::Unstable);
 }
