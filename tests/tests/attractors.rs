@@ -150,3 +150,97 @@ fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
     assert_eq!(assert_numbers("attractors", &ours), 3);
     assert_eq!(sym[1].status, Status::Unstable);
 }
+
+#[test]
+fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
+    use figures::figs::attractors::orbits::ClassOrbit;
+    use figures::figs::attractors::{draw, table};
+    use figures::figs::fig3::{CellResult, Class};
+    let orbit = |status: Status| ClassOrbit {
+        status,
+        reason: String::new(),
+        seed: "neighbour".into(),
+        period_s: Some(30.0),
+        mu_sym: Some(0.5),
+        mu_anti: Some(1.2),
+        exponent_sym_1_s: Some(-0.02),
+        exponent_anti_1_s: Some(0.006),
+        mean_speed_um_s: Some(1.5),
+        position_amplitude_um: Some(40.0),
+        c_amplitude: Some(0.3),
+        residual: Some(1e-12),
+        tangent_maps: Some(3),
+    };
+    let statuses = [
+        (Status::NotComputed, Status::NotComputed),
+        (Status::Stable, Status::Unstable),
+        (Status::Unstable, Status::Stable),
+        (Status::Stable, Status::Stable),
+        (Status::Unstable, Status::NoBranch),
+        (Status::Unstable, Status::NoConvergence),
+    ];
+    let rows: Vec<table::Row> = statuses
+        .iter()
+        .enumerate()
+        .map(|(k, (s, a))| {
+            let (sym, anti) = (orbit(*s), orbit(*a));
+            let (v, complete) = verdict(&sym, &anti);
+            table::Row {
+                cell: CellResult {
+                    gamma_kg_s: if k < 3 { 1e-5 } else { 1e-4 },
+                    pe: 6.0 + 0.5 * (k % 3) as f64,
+                    beyond_paper: false,
+                    class: if k == 0 { Class::Hss } else { Class::Regular },
+                    k_modes: Some(1),
+                    mean_speed_um_s: Some(1.0),
+                    amplitude_um: Some(40.0),
+                    dominant_period_s: Some(98.0),
+                    transient_cut_s: Some(5000.0),
+                    hss_growth_rate_1_s: 0.01,
+                    n: 48,
+                    dt_s: 0.1,
+                    cache_key: None,
+                },
+                verdict: v,
+                complete,
+                sym,
+                anti,
+                window: None,
+            }
+        })
+        .collect();
+    let got: Vec<Verdict> = rows.iter().map(|r| r.verdict).collect();
+    assert_eq!(
+        got,
+        [
+            Verdict::Hss,
+            Verdict::Symmetric,
+            Verdict::Antisymmetric,
+            Verdict::Both,
+            Verdict::Neither,
+            Verdict::NotFound
+        ]
+    );
+    let df = table::frame(&rows).unwrap();
+    assert_eq!(df.height(), rows.len());
+    let readme = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/README.md"),
+    )
+    .unwrap();
+    for name in df.get_column_names() {
+        assert!(
+            readme.contains(&format!("- `{name}` —")),
+            "column {name} not documented in data/README.md"
+        );
+    }
+    let ct = table::cross_table(&rows);
+    assert_eq!(ct["both"]["regular"], 1);
+    assert_eq!(ct["hss"]["HSS"], 1);
+    let dir = tempfile::tempdir().unwrap();
+    let stem = dir.path().join("attractors");
+    draw::plot(&rows, &stem).unwrap();
+    for ext in ["png", "svg"] {
+        let n = std::fs::metadata(stem.with_extension(ext)).unwrap().len();
+        assert!(n > 1000, "{ext}: {n} bytes");
+    }
+}
