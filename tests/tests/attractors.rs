@@ -22,6 +22,8 @@ use std::f64::consts::PI;
 const TEST: Test = Test {
     sub_windows: 5,
     sigmas: 5.0,
+    floor_amplitude_um: 1e-3,
+    floor_speed_um_s: 1e-3,
 };
 
 /// `X(0, t)` and `U = dX/dt` sampled every second on `[0, 10000]` s.
@@ -88,6 +90,11 @@ fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
         a * (2.0 * PI * t / 60.0).sin()
     };
     let (t, xs, vs) = series(irr);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(!st.switching, "{st:?}");
+    // At rest: round-off differences (1e-13 µm) are below the floor.
+    let rest = |t: f64| 1e-13 * (t / 777.0).sin();
+    let (t, xs, vs) = series(rest);
     let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
     assert!(!st.switching, "{st:?}");
 }

@@ -295,7 +295,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     crate::io::write_parquet_atomic(&pq, &mut table::frame(&rows)?, &meta)?;
     let stem = figure_dir().join(ID);
     draw::plot(&rows, &stem)?;
-    let p65 = pe65::answer(&cfg.pe65, &rows, &series);
+    let p65 = pe65::answer(&cfg.pe65, &rows, &series, cfg.transients.floor_amplitude_um);
     let mut numbers = BTreeMap::new();
     let mut extra = BTreeMap::new();
     for v in Verdict::ALL {

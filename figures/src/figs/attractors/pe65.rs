@@ -10,7 +10,7 @@
 //! the first time the half-amplitude of `X(0, t)` over a sliding window of
 //! `max(2 T_as, 100 s)` passes the midpoint between the symmetric orbit's and
 //! the run's last 1000 s (no switch if the last 1000 s are below twice the
-//! symmetric orbit's amplitude). The prediction ignores the approach to the
+//! symmetric orbit's amplitude or below the rest floor `floor_amplitude_um`). The prediction ignores the approach to the
 //! symmetric orbit from the HSS (during which the antisymmetric component
 //! grows at the HSS rate) and the projection of the seed on the Floquet
 //! mode: it is an order-of-magnitude estimate (one e-fold is `1/λ`).
@@ -57,6 +57,7 @@ pub fn switch_time(
     run: &CellRun,
     sym_amplitude_um: f64,
     anti_period_s: Option<f64>,
+    floor_um: f64,
 ) -> Option<f64> {
     let t_end = *run.t_s.last()?;
     let last: Vec<f64> = run
@@ -67,7 +68,7 @@ pub fn switch_time(
         .map(|(_, x)| *x)
         .collect();
     let fin = half_range(&last);
-    if fin.is_nan() || fin <= 2.0 * sym_amplitude_um {
+    if fin.is_nan() || fin <= (2.0 * sym_amplitude_um).max(floor_um) {
         return None;
     }
     let len = (2.0 * anti_period_s.unwrap_or(50.0)).max(100.0);
@@ -82,7 +83,12 @@ pub fn switch_time(
 }
 
 /// Answer `q` from the rows and the cells' series (keyed by the bits of `(γ, Pe)`).
-pub fn answer(q: &Question, rows: &[Row], series: &BTreeMap<(u64, u64), CellRun>) -> Answer {
+pub fn answer(
+    q: &Question,
+    rows: &[Row],
+    series: &BTreeMap<(u64, u64), CellRun>,
+    floor_um: f64,
+) -> Answer {
     let mut numbers = BTreeMap::new();
     let mut table = Vec::new();
     for r in rows
@@ -101,7 +107,7 @@ pub fn answer(q: &Question, rows: &[Row], series: &BTreeMap<(u64, u64), CellRun>
         let switched = series
             .get(&(g.to_bits(), r.cell.pe.to_bits()))
             .zip(r.sym.position_amplitude_um)
-            .and_then(|(run, a)| switch_time(run, a, r.anti.period_s));
+            .and_then(|(run, a)| switch_time(run, a, r.anti.period_s, floor_um));
         if let Some(l) = lam {
             numbers.insert(format!("{tag}_exponent_anti_1_s"), l);
         }

@@ -30,6 +30,10 @@
 //! in the last sub-window (`W` when there are fewer than two: then the speed
 //! bound is large and only the amplitude can flag a switch).
 //!
+//! A change below the floors (`floor_amplitude_um`, `floor_speed_um_s`:
+//! Fig. 3's rest amplitude 1e-3 µm and 1e-3 µm/s) is never a switch: a
+//! resting cell's round-off (~1e-13) would otherwise pass `kσ + b = 0`.
+//!
 //! The switch time is where the half-amplitude over a sliding window of
 //! length `max(2T, 100 s)` (moved in steps of the samples) first passes the
 //! midpoint between the first and the last sub-window's value.
@@ -44,6 +48,10 @@ pub struct Test {
     pub sub_windows: usize,
     /// Multiple of the robust spread `σ` a change must exceed.
     pub sigmas: f64,
+    /// Changes below this half-amplitude (µm) are not a switch (Fig. 3's rest amplitude).
+    pub floor_amplitude_um: f64,
+    /// Changes below this mean speed (µm/s) are not a switch.
+    pub floor_speed_um_s: f64,
 }
 
 /// The test's numbers for one series.
@@ -193,7 +201,8 @@ pub fn stationarity(
     let (ba, bs) = (vmax * dt, 2.0 * period * vmax / w);
     let da = (amp[m - 1] - amp[0]).abs();
     let ds = (spd[m - 1] - spd[0]).abs();
-    let switching = da > test.sigmas * sa + ba || ds > test.sigmas * ss + bs;
+    let switching = (da > test.sigmas * sa + ba && da > test.floor_amplitude_um)
+        || (ds > test.sigmas * ss + bs && ds > test.floor_speed_um_s);
     let switch_time_s = switching
         .then(|| {
             let level = 0.5 * (amp[0] + amp[m - 1]);
