@@ -9,7 +9,7 @@
 //! orbit's antisymmetric |μ| is 1.0157 (N 48): a margin of 1.6e-2 against a
 //! discretisation effect on |μ| of ~4e-5 (third order in dt: ≤ 4e-6 from dt
 //! 0.05 to 0.025, `orbit_floquet.rs`, so ≲ 8 · 4.6e-6 at dt 0.1) and of
-//! ~1e-4 from N 32 to 48. The orbit test costs about 2.5 min of CPU and is
+//! ~1e-4 from N 32 to 48. The orbit test costs about 1.6 min of CPU and is
 //! `#[ignore]`d (run it with `--ignored`).
 
 use figures::figs::attractors::orbits::{row_class, Newton, RowCell, Status};
@@ -99,10 +99,10 @@ fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
     assert!(!st.switching, "{st:?}");
 }
 
-/// About 2.5 min of CPU (two continuations from the Hopf points at N 48 and
+/// About 1.6 min of CPU (96 s measured; two continuations from the Hopf points at N 48 and
 /// four shots): `cargo test -p porodrop-tests --test attractors -- --ignored`.
 #[test]
-#[ignore = "about 2.5 min CPU: run with --ignored"]
+#[ignore = "about 1.6 min CPU: run with --ignored"]
 fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
     let cells: Vec<RowCell> = [6.0, 6.5, 7.0]
         .iter()
