@@ -16,6 +16,8 @@ targets:
   figures                 all figures            (porodrop figures [flags])
   fig1 fig2 fig3 fig4 fig5 appendix_b bifurcation transition sensitivity
                           one figure             (porodrop figure <name> [flags])
+  attractors              Fig. 3 as attractors   (porodrop figure attractors [flags];
+                          not part of `figures`: ~1 h cold, cached)
   bench                   benchmarks             (porodrop bench [--quick] [--out DIR])
   report                  the report             (porodrop figure report [flags])
   publish                 copy data/paper/ (figures, report) into the committed paper/
@@ -38,7 +40,7 @@ in data/paper/); only `publish` writes the committed paper/.
 
 The single dev profile (opt-level 3) is used throughout; --release is never passed.";
 
-const FIGURES: [&str; 9] = [
+const FIGURES: [&str; 10] = [
     "fig1",
     "fig2",
     "fig3",
@@ -47,6 +49,7 @@ const FIGURES: [&str; 9] = [
     "appendix_b",
     "bifurcation",
     "transition",
+    "attractors",
     "sensitivity",
 ];
 

@@ -6,6 +6,7 @@
 //! `paper/REPRODUCTION.md` from the summaries and `paper/claims.toml`.
 
 pub mod appendix_b;
+pub mod attractors;
 pub mod bifurcation;
 pub mod cache;
 pub mod common;
@@ -68,3 +69,10 @@ pub const FIGURES: &[FigureTarget] = &[
         caption: "Not a paper figure: elasticities of the key numbers in the Appendix C parameters, the single-parameter fix of each differing claim, the model variants",
     },
 ];
+
+/// Targets `cargo xtask figures` does not run (too costly cold for its
+/// budget; each is cached and built by `cargo xtask <id>`).
+pub const STANDALONE: &[FigureTarget] = &[FigureTarget {
+    id: attractors::ID,
+    caption: "Fig. 3's cells as attractors: which of the symmetric and antisymmetric periodic orbits is stable at each cell, and the cells still switching inside the analysis window",
+}];

@@ -1,0 +1,253 @@
+//! The `attractors` target's pieces: the window stationarity test on
+//! synthetic series (one that switches, two that do not), and the orbit
+//! search on three cells of the γ = 1e-5 row at Fig. 3's resolution
+//! (N 48, dt 0.1 s), whose verdicts the `bifurcation` target fixes
+//! independently: there (N 32, dt 0.05 s) the symmetric orbit is stable for
+//! 6.548703 < Pe < 7.39205 and the antisymmetric one over its whole computed
+//! range 5.16–7.38, so Pe 6 and 6.5 must be `antisymmetric` and Pe 7 `both`.
+//! The nearest boundary is 0.049 in Pe from Pe 6.5, where the symmetric
+//! orbit's antisymmetric |μ| is 1.0157 (N 48): a margin of 1.6e-2 against a
+//! discretisation effect on |μ| of ~4e-5 (third order in dt: ≤ 4e-6 from dt
+//! 0.05 to 0.025, `orbit_floquet.rs`, so ≲ 8 · 4.6e-6 at dt 0.1) and of
+//! ~1e-4 from N 32 to 48. The orbit test costs about 1.6 min of CPU and is
+//! `#[ignore]`d (run it with `--ignored`).
+
+use figures::figs::attractors::orbits::{row_class, Newton, RowCell, Status};
+use figures::figs::attractors::verdict::{verdict, Verdict};
+use figures::figs::attractors::window::{stationarity, Test};
+use porodrop_tests::assert_numbers;
+use solver::orbit::Branch;
+use std::f64::consts::PI;
+
+const TEST: Test = Test {
+    sub_windows: 5,
+    sigmas: 5.0,
+    floor_amplitude_um: 1e-3,
+    floor_speed_um_s: 1e-3,
+};
+
+/// `X(0, t)` and `U = dX/dt` sampled every second on `[0, 10000]` s.
+fn series(x: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let t: Vec<f64> = (0..=10000).map(|k| k as f64).collect();
+    let xs: Vec<f64> = t.iter().map(|&s| x(s)).collect();
+    let h = 1e-3;
+    let vs: Vec<f64> = t
+        .iter()
+        .map(|&s| (x(s + h) - x(s - h)) / (2.0 * h))
+        .collect();
+    (t, xs, vs)
+}
+
+#[test]
+fn a_symmetric_to_antisymmetric_switch_at_6000_s_is_found_and_placed() {
+    // Like γ = 0, Pe 6: 13 µm at the symmetric period 26.6 s, then 44 µm at
+    // the antisymmetric period 98 s, switching over ~100 s around 6000 s.
+    let x = |t: f64| {
+        let s = 0.5 * (1.0 + ((t - 6000.0) / 50.0).tanh());
+        (1.0 - s) * 13.0 * (2.0 * PI * t / 26.6).sin() + s * 44.0 * (2.0 * PI * t / 98.0).sin()
+    };
+    let (t, xs, vs) = series(x);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(st.switching, "{st:?}");
+    // The first sub-window [5000, 6000) holds the symmetric phase and the
+    // first half of the blend (up to 13 + 44 / 2 µm), the last the saturated
+    // 44 µm (sampled at 1 s: within max|U| Δt / 2 = 1.4 µm).
+    assert!(st.amplitude_um[0] < 13.0 + 22.0, "{st:?}");
+    assert!((st.amplitude_um[4] - 44.0).abs() < 1.5, "{st:?}");
+    // The sliding window (2 T = 196 s) reports its centre: the midpoint
+    // 28.5 µm is passed within one window length of 6000 s.
+    let ts = st.switch_time_s.unwrap();
+    assert!((ts - 6000.0).abs() <= 2.0 * 98.0, "{ts}");
+}
+
+#[test]
+fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
+    // Quasi-periodic: two incommensurate periods.
+    let q = |t: f64| {
+        40.0 * (2.0 * PI * t / 98.0).sin() + 8.0 * (2.0 * PI * t / (98.0 * 2f64.sqrt())).sin()
+    };
+    let (t, xs, vs) = series(q);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(!st.switching, "{st:?}");
+    // Irregular: a new amplitude in [30, 50] µm every period (a fixed LCG),
+    // stationary in distribution.
+    let amps: Vec<f64> = {
+        let mut s: u64 = 12345;
+        (0..200)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                30.0 + 20.0 * ((s >> 11) as f64 / (1u64 << 53) as f64)
+            })
+            .collect()
+    };
+    let irr = move |t: f64| {
+        let k = (t / 60.0).floor() as usize;
+        let f = t / 60.0 - k as f64;
+        // Smooth blend between consecutive periods' amplitudes.
+        let a = amps[k % 200] + (amps[(k + 1) % 200] - amps[k % 200]) * f * f * (3.0 - 2.0 * f);
+        a * (2.0 * PI * t / 60.0).sin()
+    };
+    let (t, xs, vs) = series(irr);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(!st.switching, "{st:?}");
+    // At rest: round-off differences (1e-13 µm) are below the floor.
+    let rest = |t: f64| 1e-13 * (t / 777.0).sin();
+    let (t, xs, vs) = series(rest);
+    let st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(!st.switching, "{st:?}");
+}
+
+/// About 1.6 min of CPU (96 s measured; two continuations from the Hopf points at N 48 and
+/// four shots): `cargo test -p porodrop-tests --test attractors -- --ignored`.
+#[test]
+#[ignore = "about 1.6 min CPU: run with --ignored"]
+fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
+    let cells: Vec<RowCell> = [6.0, 6.5, 7.0]
+        .iter()
+        .map(|&pe| RowCell {
+            pe,
+            n: 48,
+            dt_s: 0.1,
+            unstable: true,
+        })
+        .collect();
+    let nw = Newton {
+        tol: 1e-10,
+        max_iterations: 12,
+    };
+    let sym = row_class(1e-5, Branch::Symmetric, &cells, &nw);
+    let anti = row_class(1e-5, Branch::Antisymmetric, &cells, &nw);
+    for (k, want) in [
+        Verdict::Antisymmetric,
+        Verdict::Antisymmetric,
+        Verdict::Both,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let (v, complete) = verdict(&sym[k], &anti[k]);
+        assert!(complete, "Pe {}: {:?} {:?}", cells[k].pe, sym[k], anti[k]);
+        assert_eq!(v, want, "Pe {}: {:?} {:?}", cells[k].pe, sym[k], anti[k]);
+        for o in [&sym[k], &anti[k]] {
+            assert!(o.residual.unwrap() <= nw.tol, "{o:?}");
+        }
+    }
+    // The first cell comes from the Hopf continuation, the others from
+    // their neighbours.
+    assert_eq!(sym[0].seed, "hopf_continuation");
+    assert_ne!(sym[2].seed, "hopf_continuation");
+    // Pe 6: the symmetric orbit's antisymmetric exponent is Fig. 1's
+    // transition exponent, the antisymmetric orbit Fig. 1's saturated motion
+    // (references and tolerances in tests/expected/attractors.toml).
+    let mut ours = std::collections::BTreeMap::new();
+    let mut put = |k: &str, v: Option<f64>| {
+        ours.insert(k.to_string(), v.unwrap_or(f64::NAN));
+    };
+    put(
+        "pe6_symmetric_orbit_antisymmetric_exponent_1_s",
+        sym[0].exponent_anti_1_s,
+    );
+    put("pe6_antisymmetric_orbit_period_s", anti[0].period_s);
+    put(
+        "pe6_antisymmetric_orbit_amplitude_um",
+        anti[0].position_amplitude_um,
+    );
+    assert_eq!(assert_numbers("attractors", &ours), 3);
+    assert_eq!(sym[1].status, Status::Unstable);
+}
+
+#[test]
+fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
+    use figures::figs::attractors::orbits::ClassOrbit;
+    use figures::figs::attractors::{draw, table};
+    use figures::figs::fig3::{CellResult, Class};
+    let orbit = |status: Status| ClassOrbit {
+        status,
+        reason: String::new(),
+        seed: "neighbour".into(),
+        period_s: Some(30.0),
+        mu_sym: Some(0.5),
+        mu_anti: Some(1.2),
+        exponent_sym_1_s: Some(-0.02),
+        exponent_anti_1_s: Some(0.006),
+        mean_speed_um_s: Some(1.5),
+        position_amplitude_um: Some(40.0),
+        c_amplitude: Some(0.3),
+        residual: Some(1e-12),
+        tangent_maps: Some(3),
+    };
+    let statuses = [
+        (Status::NotComputed, Status::NotComputed),
+        (Status::Stable, Status::Unstable),
+        (Status::Unstable, Status::Stable),
+        (Status::Stable, Status::Stable),
+        (Status::Unstable, Status::NoBranch),
+        (Status::Unstable, Status::NoConvergence),
+    ];
+    let rows: Vec<table::Row> = statuses
+        .iter()
+        .enumerate()
+        .map(|(k, (s, a))| {
+            let (sym, anti) = (orbit(*s), orbit(*a));
+            let (v, complete) = verdict(&sym, &anti);
+            table::Row {
+                cell: CellResult {
+                    gamma_kg_s: if k < 3 { 1e-5 } else { 1e-4 },
+                    pe: 6.0 + 0.5 * (k % 3) as f64,
+                    beyond_paper: false,
+                    class: if k == 0 { Class::Hss } else { Class::Regular },
+                    k_modes: Some(1),
+                    mean_speed_um_s: Some(1.0),
+                    amplitude_um: Some(40.0),
+                    dominant_period_s: Some(98.0),
+                    transient_cut_s: Some(5000.0),
+                    hss_growth_rate_1_s: 0.01,
+                    n: 48,
+                    dt_s: 0.1,
+                    cache_key: None,
+                },
+                verdict: v,
+                complete,
+                sym,
+                anti,
+                window: None,
+            }
+        })
+        .collect();
+    let got: Vec<Verdict> = rows.iter().map(|r| r.verdict).collect();
+    assert_eq!(
+        got,
+        [
+            Verdict::Hss,
+            Verdict::Symmetric,
+            Verdict::Antisymmetric,
+            Verdict::Both,
+            Verdict::Neither,
+            Verdict::NotFound
+        ]
+    );
+    let df = table::frame(&rows).unwrap();
+    assert_eq!(df.height(), rows.len());
+    let readme = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/README.md"),
+    )
+    .unwrap();
+    for name in df.get_column_names() {
+        assert!(
+            readme.contains(&format!("- `{name}` —")),
+            "column {name} not documented in data/README.md"
+        );
+    }
+    let ct = table::cross_table(&rows);
+    assert_eq!(ct["both"]["regular"], 1);
+    assert_eq!(ct["hss"]["HSS"], 1);
+    let dir = tempfile::tempdir().unwrap();
+    let stem = dir.path().join("attractors");
+    draw::plot(&rows, &stem).unwrap();
+    for ext in ["png", "svg"] {
+        let n = std::fs::metadata(stem.with_extension(ext)).unwrap().len();
+        assert!(n > 1000, "{ext}: {n} bytes");
+    }
+}
