@@ -13,8 +13,8 @@
 //! threads); a job is sequential and its numbers do not depend on the
 //! thread count. Each job is cached as JSON under
 //! `<data root>/cache/attractors/<key>.json`, `key` = SHA-256 of the row's
-//! cells (Pe, N, dt, HSS stability), the Newton settings, [`ROW_VERSION`]
-//! and the solver version and revision.
+//! cells (Pe, N, dt, HSS stability), the Newton settings, the sources of this
+//! file and of [`orbits`], and the solver version and revision.
 //!
 //! Claim `fig3.pe65_rest` ([`pe65`]): for the cells `γ ≤ 1e-5` at Pe 6.5, the
 //! symmetric orbit's leading antisymmetric exponent `λ`, the escape time
@@ -107,12 +107,9 @@ pub struct RowRun {
     pub wall_s: f64,
 }
 
-/// Version of what [`orbits::row_class`] computes: part of every job's key.
-/// Bump it with any change of `orbits.rs` that can change a number (the
-/// solver's own changes are in the key through its revision hash).
-pub const ROW_VERSION: &str = "porodrop attractors row v1";
-
-/// Cache key of one job.
+/// Cache key of one job: it hashes the sources of this file and of
+/// [`orbits`] (what a job computes) beside the solver's revision hash, so it
+/// follows the code by itself; no version number to bump.
 pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> String {
     let mut parts = format!("gamma {gamma:e} branch {}\n{nw:?}\n", branch.name());
     for c in cells {
@@ -123,6 +120,7 @@ pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> St
         &[
             parts.as_bytes(),
             include_str!("attractors/orbits.rs").as_bytes(),
+            include_str!("attractors.rs").as_bytes(),
         ],
     )
 }
