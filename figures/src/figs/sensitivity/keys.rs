@@ -378,8 +378,15 @@ impl OrbitSource {
         Ok(self.trackers[w as usize].converge(&model, guess, growth)?)
     }
 
-    /// The orbit `w` of `h` by [`solver::orbit::solve`] from a simulated guess.
-    fn solved_guess(&self, h: &Hypothesis, w: Which) -> Option<Point> {
+    /// The orbit `w` of `h` by [`solver::orbit::solve`] from a simulated
+    /// guess (`None` when the simulation settles on no oscillation of the
+    /// class within 20000 s, or the shooting fails).
+    fn solved_orbit(
+        &self,
+        h: &Hypothesis,
+        w: Which,
+        growth: bool,
+    ) -> Option<super::orbits::Numbers> {
         let s = &self.spec;
         let p = h.params(&s.params, self.pe_of(w), s.params.gamma);
         let model = Model::new(p).ok()?;
@@ -394,10 +401,21 @@ impl OrbitSource {
             ..ShootingOptions::default()
         };
         let o = solve(&model, br, &g.x, g.period_s, &opts).ok()?;
-        Some(Point {
-            x: o.x0,
-            period_s: o.period_s,
-        })
+        // The solved orbit's own tracker (its own steps per period and
+        // section): Newton from the orbit itself converges at once and
+        // yields the observables (and σ_as) as for every other orbit.
+        let t = Tracker::new(
+            &model,
+            br == Branch::Symmetric,
+            Point {
+                x: o.x0,
+                period_s: o.period_s,
+            },
+            o.steps,
+        )
+        .ok()?;
+        let base = t.base.clone();
+        t.converge(&model, &base, growth).ok()
     }
 
     /// The base orbit `w` as a guess for `h`: `u` scaled by a factor on `L`
@@ -420,6 +438,18 @@ impl OrbitSource {
         h: &Hypothesis,
         parts: &[Part],
         guesses: &Orbits,
+    ) -> (KeyNumbers, Orbits) {
+        self.key_numbers_inner(h, parts, guesses, h.variant != Variant::Paper)
+    }
+
+    /// [`Self::key_numbers_from`]; with `fresh`, an orbit that Newton does
+    /// not find from its guess is solved afresh ([`Self::solved_orbit`]).
+    fn key_numbers_inner(
+        &self,
+        h: &Hypothesis,
+        parts: &[Part],
+        guesses: &Orbits,
+        fresh: bool,
     ) -> (KeyNumbers, Orbits) {
         let s = &self.spec;
         let mut k = KeyNumbers::empty();
@@ -452,14 +482,11 @@ impl OrbitSource {
                 .unwrap_or_else(|| self.scaled_guess(h, w));
             let o = match self.orbit(h, w, &g, growth) {
                 Ok(o) => o,
-                // A model variant can be far from the base: its orbit from
-                // the solver's own simulated guess and shooting, then the
-                // tracker's map (base steps per period) from there.
-                Err(_) if h.variant != Variant::Paper => match self.solved_guess(h, w) {
-                    Some(g2) => match self.orbit(h, w, &g2, growth) {
-                        Ok(o) => o,
-                        Err(_) => continue,
-                    },
+                // A model variant (or a point where continuation failed)
+                // can be far from the base: its orbit from the solver's own
+                // simulated guess and shooting.
+                Err(_) if fresh => match self.solved_orbit(h, w, growth) {
+                    Some(o) => o,
                     None => continue,
                 },
                 Err(_) => continue,
@@ -488,11 +515,26 @@ impl OrbitSource {
     }
 }
 
+/// The part that asks for orbit `w` alone (with `σ_as` when `parts` ask for it).
+fn own_part(w: Which, parts: &[Part]) -> Part {
+    match w {
+        Which::Symmetric if parts.contains(&Part::Symmetric) => Part::Symmetric,
+        Which::Symmetric => Part::SymmetricPeriod,
+        Which::Rest => Part::Rest,
+        Which::Antisymmetric => Part::Orbit,
+    }
+}
+
 /// A path of hypotheses `param × e^x` (one variant) along which orbits are
 /// continued: each new point's guess is the linear inter-/extrapolation in
 /// `x` from the two nearest points already converged (the base at `x = 0`
 /// first); when Newton fails from there, the points 1/2 (then 1/4, 2/4,
-/// 3/4) of the way from the nearest converged point are solved first.
+/// 3/4) of the way from the nearest converged point are solved first; when
+/// that fails too, the orbit is solved afresh at the point itself from a
+/// simulated approach ([`guess::from_simulation`], at most 20000 s, then
+/// [`solver::orbit::solve`] with its own steps per period), as for the
+/// model variants. Only then is the
+/// orbit reported missing (no stationary oscillation of its class there).
 pub struct Path<'s> {
     src: &'s OrbitSource,
     param: Param,
@@ -585,12 +627,7 @@ impl<'s> Path<'s> {
                 if all {
                     let mut g: Orbits = [None, None, None];
                     g[w as usize] = self.guess(w, x);
-                    let own = match w {
-                        Which::Symmetric if parts.contains(&Part::Symmetric) => Part::Symmetric,
-                        Which::Symmetric => Part::SymmetricPeriod,
-                        Which::Rest => Part::Rest,
-                        Which::Antisymmetric => Part::Orbit,
-                    };
+                    let own = own_part(w, parts);
                     let (k2, f2) = self.src.key_numbers_from(&h, &[own], &g);
                     if f2[w as usize].is_some() {
                         for (i, key) in KEYS.iter().enumerate() {
@@ -604,7 +641,25 @@ impl<'s> Path<'s> {
                     }
                 }
             }
-            let _ = ok;
+            // Continuation failed too: a simulated approach to the orbit
+            // at this parameter set ([`guess::from_simulation`], up to
+            // 20000 s) and shooting, then the tracker's map from there.
+            if !ok {
+                {
+                    let own = own_part(w, parts);
+                    let mut g: Orbits = [None, None, None];
+                    g[w as usize] = self.guess(w, x);
+                    let (k2, f2) = self.src.key_numbers_inner(&h, &[own], &g, true);
+                    if f2[w as usize].is_some() {
+                        for (i, key) in KEYS.iter().enumerate() {
+                            if k2.values[i].is_finite() {
+                                k.set(key, k2.values[i]);
+                            }
+                        }
+                        found[w as usize] = f2[w as usize].clone();
+                    }
+                }
+            }
         }
         self.known.push((x, found));
         k
