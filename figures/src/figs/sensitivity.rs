@@ -16,6 +16,7 @@
 //! targets and verdicts come from it).
 
 pub mod draw;
+pub mod hss;
 pub mod keys;
 pub mod measure;
 pub mod orbits;
