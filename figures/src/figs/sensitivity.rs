@@ -12,8 +12,8 @@
 //!
 //! Cached as a whole: the result is stored as JSON under
 //! `<data root>/cache/<key>/sensitivity.json`, `key` = SHA-256 of a tag, the
-//! solver revision, the canonical scene TOML and `paper/claims.toml` (the
-//! targets and verdicts come from it).
+//! solver revision, the canonical scene TOML, `paper/claims.toml` (the
+//! targets and verdicts come from it) and the study's own sources.
 
 pub mod draw;
 pub mod hss;
@@ -385,6 +385,20 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
     })
 }
 
+/// The study's own sources: part of its cache key, so that a change of how
+/// the study computes re-runs it (the solver's changes are in the key through
+/// its revision hash). A new file of the study belongs in this list.
+const STUDY_SOURCES: [&str; 8] = [
+    include_str!("sensitivity.rs"),
+    include_str!("sensitivity/draw.rs"),
+    include_str!("sensitivity/hss.rs"),
+    include_str!("sensitivity/keys.rs"),
+    include_str!("sensitivity/measure.rs"),
+    include_str!("sensitivity/orbits.rs"),
+    include_str!("sensitivity/study.rs"),
+    include_str!("sensitivity/tables.rs"),
+];
+
 /// Cache key of the study (see the module doc).
 pub fn cache_key(spec: &StudySpec, claims_text: &str) -> String {
     let mut h = Sha256::new();
@@ -399,6 +413,9 @@ pub fn cache_key(spec: &StudySpec, claims_text: &str) -> String {
     );
     h.update(spec.canonical().as_bytes());
     h.update(claims_text.as_bytes());
+    for src in STUDY_SOURCES {
+        h.update(src.as_bytes());
+    }
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
