@@ -1,4 +1,10 @@
-//! The `sensitivity` target, built once into a temporary data root.
+//! The `sensitivity` target, built in the repository's data root as
+//! `cargo xtask sensitivity` does. It shares the figures' cache under
+//! `data/cache/`: the study is keyed by the SHA-256 of its scene, the claims,
+//! its own sources and the solver's source hash (`sensitivity::cache_key`),
+//! so a hit is always a result of this code; cold it is the study's cost,
+//! and a later `cargo xtask figures` re-uses what this test computed (and
+//! vice versa).
 //!
 //! Checks with a derivation, not copied numbers:
 //! - three exact scaling symmetries of the model (time, friction, length)
@@ -12,39 +18,30 @@
 //! - the key numbers, elasticities, fix factors and variants against
 //!   `tests/expected/sensitivity.toml` (per-key tolerances with reasons).
 
-use figures::figs::common::{Ctx, Outcome, DATA_DIR_ENV, FIGURE_DIR_ENV, REPORT_ENV};
+use figures::figs::common::{data_dir, figure_dir, Ctx, Outcome};
 use figures::figs::sensitivity::{self, Study};
 use figures::io::read_parquet;
 use figures::targets::build_target;
-use std::path::PathBuf;
 use std::sync::OnceLock;
 
 struct Built {
-    root: PathBuf,
     first: Outcome,
     second: Outcome,
     study: Study,
-    _dir: tempfile::TempDir,
 }
 
 fn built() -> &'static Built {
     static B: OnceLock<Built> = OnceLock::new();
     B.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let root = dir.path().to_path_buf();
-        std::env::set_var(DATA_DIR_ENV, root.join("data"));
-        std::env::set_var(FIGURE_DIR_ENV, root.join("figures"));
-        std::env::set_var(REPORT_ENV, root.join("REPRODUCTION.md"));
-        let ctx = Ctx::new(false, 2, false);
+        let jobs = std::thread::available_parallelism().map_or(2, |n| n.get());
+        let ctx = Ctx::new(false, jobs, false);
         let first = build_target(sensitivity::ID, &ctx).unwrap();
         let second = build_target(sensitivity::ID, &ctx).unwrap();
         let (study, _) = sensitivity::cached(&ctx).unwrap();
         Built {
-            root,
             first,
             second,
             study,
-            _dir: dir,
         }
     })
 }
@@ -202,15 +199,16 @@ fn base_numbers_agree_with_the_simulation_and_linear_stability() {
 
 #[test]
 fn second_build_is_a_cache_hit_with_equal_numbers() {
+    // The first build is a miss on a cold cache and a hit after an earlier
+    // run of this code; the second is a hit either way.
     let b = built();
-    assert!(!b.first.all_hits());
     assert!(b.second.all_hits());
     assert_eq!(b.first.numbers, b.second.numbers);
 }
 
 #[test]
 fn parquet_columns_are_documented_and_images_exist() {
-    let b = built();
+    let _ = built();
     let readme = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/README.md"),
     )
@@ -221,7 +219,7 @@ fn parquet_columns_are_documented_and_images_exist() {
         .filter_map(|l| l.split('`').next())
         .collect();
     for f in ["elasticities.parquet", "hypotheses.parquet"] {
-        let (df, meta) = read_parquet(&b.root.join("data/sensitivity").join(f)).unwrap();
+        let (df, meta) = read_parquet(&data_dir(sensitivity::ID).join(f)).unwrap();
         assert!(df.height() > 0, "{f}");
         assert!(meta.iter().any(|(k, _)| k == "porodrop.scene_toml"));
         for name in df.get_column_names() {
@@ -232,7 +230,7 @@ fn parquet_columns_are_documented_and_images_exist() {
         }
     }
     for ext in ["png", "svg"] {
-        let p = b.root.join("figures").join(format!("sensitivity.{ext}"));
+        let p = figure_dir().join(format!("sensitivity.{ext}"));
         assert!(p.metadata().map(|m| m.len() > 1000).unwrap_or(false));
     }
 }

@@ -12,9 +12,12 @@
 //!
 //! Cached as a whole: the result is stored as JSON under
 //! `<data root>/cache/<key>/sensitivity.json`, `key` = SHA-256 of a tag, the
-//! solver revision, the canonical scene TOML, `paper/claims.toml` (the
-//! targets and verdicts come from it) and the study's own sources.
+//! solver revision, the canonical scene TOML, the judging fields of the
+//! claims it reads from `paper/claims.toml` (the targets and verdicts come
+//! from them; their prose does not enter) and the study's own sources.
 
+pub mod absent;
+pub mod branch;
 pub mod draw;
 pub mod hss;
 pub mod keys;
@@ -215,6 +218,8 @@ pub struct HypothesisRow {
     pub status: String,
     /// Key-number evaluations of the search.
     pub evaluations: usize,
+    /// Why the search found no root, as computed (empty when found or a variant).
+    pub why: String,
     /// Key numbers at the hypothesis (empty without a root).
     pub numbers: Numbers,
     /// Claims reproduced that differ at the base.
@@ -321,6 +326,7 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
                     factor: opt(r.factor),
                     status: r.status.into(),
                     evaluations: r.evaluations,
+                    why: r.why.clone(),
                     numbers: k.map(|k| numbers(&k)).unwrap_or_default(),
                     fixes,
                     breaks,
@@ -344,6 +350,7 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
                     factor: None,
                     status: "variant".into(),
                     evaluations: 1,
+                    why: absent::why(spec, h, k),
                     numbers: numbers(k),
                     fixes,
                     breaks,
@@ -388,10 +395,12 @@ pub fn compute(spec: &StudySpec, claims: &[Claim], jobs: usize) -> Result<Study,
 /// The study's own sources: part of its cache key, so that a change of how
 /// the study computes re-runs it (the solver's changes are in the key through
 /// its revision hash). A new file of the study belongs in this list.
-const STUDY_SOURCES: [&str; 8] = [
+const STUDY_SOURCES: [&str; 10] = [
     include_str!("sensitivity.rs"),
+    include_str!("sensitivity/absent.rs"),
     include_str!("sensitivity/draw.rs"),
     include_str!("sensitivity/hss.rs"),
+    include_str!("sensitivity/branch.rs"),
     include_str!("sensitivity/keys.rs"),
     include_str!("sensitivity/measure.rs"),
     include_str!("sensitivity/orbits.rs"),
@@ -399,8 +408,11 @@ const STUDY_SOURCES: [&str; 8] = [
     include_str!("sensitivity/tables.rs"),
 ];
 
-/// Cache key of the study (see the module doc).
-pub fn cache_key(spec: &StudySpec, claims_text: &str) -> String {
+/// Cache key of the study (see the module doc): the scene, the judging
+/// fields of the claims the study reads (`study::JUDGED`: id, paper value,
+/// range, kind, tolerance; not their prose, so an edited explanation does
+/// not re-run it), the study's sources and the solver's source hash.
+pub fn cache_key(spec: &StudySpec, claims: &[Claim]) -> String {
     let mut h = Sha256::new();
     h.update(b"porodrop sensitivity study v2 (orbits)\n");
     h.update(
@@ -412,7 +424,16 @@ pub fn cache_key(spec: &StudySpec, claims_text: &str) -> String {
         .as_bytes(),
     );
     h.update(spec.canonical().as_bytes());
-    h.update(claims_text.as_bytes());
+    for (id, _) in study::JUDGED {
+        let line = match claims.iter().find(|c| c.id == id) {
+            Some(c) => format!(
+                "claim {id} paper {:?} low {:?} high {:?} kind {:?} tolerance {:?}\n",
+                c.paper, c.low, c.high, c.kind, c.tolerance
+            ),
+            None => format!("claim {id} absent\n"),
+        };
+        h.update(line.as_bytes());
+    }
     for src in STUDY_SOURCES {
         h.update(src.as_bytes());
     }
@@ -427,11 +448,8 @@ pub fn cached(ctx: &Ctx) -> Result<(Study, (String, bool)), FigError> {
         .map_err(|e| FigError::Other(format!("cannot read {}: {e}", path.display())))?;
     let spec = StudySpec::from_toml(&text)
         .map_err(|e| FigError::Other(format!("{}: {e}", path.display())))?;
-    let claims_path = super::report::claims_path();
-    let claims_text = std::fs::read_to_string(&claims_path)
-        .map_err(|e| FigError::Other(format!("cannot read {}: {e}", claims_path.display())))?;
     let claims = load_claims()?.claim;
-    let key = cache_key(&spec, &claims_text);
+    let key = cache_key(&spec, &claims);
     let file = ctx.cache.dir(&key).join("sensitivity.json");
     if !ctx.force {
         if let Some(s) = std::fs::read_to_string(&file)
@@ -491,6 +509,7 @@ pub fn hypothesis_frame(s: &Study) -> Result<DataFrame, FigError> {
         ),
         f_col("factor", rows.iter().map(|r| r.factor).collect()),
         str_col("status", rows.iter().map(|r| r.status.clone()).collect()),
+        str_col("why", rows.iter().map(|r| r.why.clone()).collect()),
         Column::new(
             "evaluations".into(),
             rows.iter()
@@ -531,7 +550,7 @@ pub fn summary(s: &Study, hit: bool) -> BTreeMap<String, serde_json::Value> {
     m.insert("elasticity".into(), serde_json::Value::Object(el));
     let fix = |r: &HypothesisRow| {
         serde_json::json!({
-            "factor": r.factor, "status": r.status, "fixes": r.fixes, "breaks": r.breaks,
+            "factor": r.factor, "status": r.status, "why": r.why, "fixes": r.fixes, "breaks": r.breaks,
             "unmeasured": r.unmeasured,
         })
     };

@@ -75,6 +75,14 @@ pub fn from_simulation(model: &Model, branch: Branch, dt_s: f64, t_max_s: f64) -
             peak = peak.max(g.abs());
             peak_sym = peak_sym.max((s[n] - c0).abs());
             prev = g;
+        })
+        // The map counts time from the start of its call: make it absolute.
+        .map_err(|e| match e {
+            Error::BlowUp { t_s, cause } => Error::BlowUp {
+                t_s: t_start + t_s,
+                cause,
+            },
+            e => e,
         })?;
         t += chunk as f64 * dt_s;
         if branch == Branch::Symmetric {

@@ -174,7 +174,8 @@ impl<'m> FlowMap<'m> {
     /// Advance `x` by `steps` steps of size `h` (s). With `tangent =
     /// Some((block, m))` also advance the column-major `2N × m` block by the
     /// step derivatives. `observe(k, x)` is called after every step `k`
-    /// (1-based) and once before the first (`k = 0`).
+    /// (1-based) and once before the first (`k = 0`). A blow-up reports its
+    /// time `k h` counted from the start of this call.
     pub fn advance<F>(
         &mut self,
         x: &mut [f64],
@@ -203,11 +204,19 @@ impl<'m> FlowMap<'m> {
         }
         observe(0, x);
         for k in 1..=steps {
-            match tangent.as_mut() {
-                Some((d, m)) => self.step(x, h, Some((&mut **d, *m)))?,
-                None => self.step(x, h, None)?,
-            }
             let t = k as f64 * h;
+            let stepped = match tangent.as_mut() {
+                Some((d, m)) => self.step(x, h, Some((&mut **d, *m))),
+                None => self.step(x, h, None),
+            };
+            // A stage that meets `c <= -1` knows no time: it is this step's.
+            if let Err(Error::BlowUp { t_s, cause }) = stepped {
+                return Err(Error::BlowUp {
+                    t_s: if t_s.is_nan() { t } else { t_s },
+                    cause,
+                });
+            }
+            stepped?;
             if let Some(j) = x.iter().position(|v| !v.is_finite()) {
                 return Err(Error::BlowUp {
                     t_s: t,

@@ -28,7 +28,11 @@ use solver::model::Model;
 use solver::orbit::shooting::ShootingOptions;
 use solver::orbit::{guess, solve, Branch};
 use solver::params::Params;
+use solver::stability::{leading, modes, Symmetry};
 use solver::variant::Variant;
+
+/// Longest simulated approach of a fresh orbit solve (s).
+pub const FRESH_T_MAX_S: f64 = 20000.0;
 
 /// The Appendix C parameters a factor can act on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -380,7 +384,16 @@ impl OrbitSource {
 
     /// The orbit `w` of `h` by [`solver::orbit::solve`] from a simulated
     /// guess (`None` when the simulation settles on no oscillation of the
-    /// class within 20000 s, or the shooting fails).
+    /// class within [`FRESH_T_MAX_S`], or the shooting fails).
+    ///
+    /// Not attempted where it cannot settle in time: near a supercritical
+    /// Hopf point the class's leading HSS growth rate `σ` is small, the
+    /// orbit's amplitude mode decays at `2σ` (normal form `ṙ = σr − ℓr³`,
+    /// linearised at `r*`), and the guess needs its amplitude settled to
+    /// 1e-5 relative ([`guess::from_simulation`]), i.e. about
+    /// `ln(1e5) / (2σ)` s; beyond `FRESH_T_MAX_S` (σ < 2.9e-4 1/s) the run
+    /// would only spend that time and fail. `σ ≤ 0`: no orbit grows from
+    /// the HSS.
     fn solved_orbit(
         &self,
         h: &Hypothesis,
@@ -390,12 +403,17 @@ impl OrbitSource {
         let s = &self.spec;
         let p = h.params(&s.params, self.pe_of(w), s.params.gamma);
         let model = Model::new(p).ok()?;
-        let br = if w == Which::Antisymmetric {
-            Branch::Antisymmetric
+        let (br, sym) = if w == Which::Antisymmetric {
+            (Branch::Antisymmetric, Symmetry::Antisymmetric)
         } else {
-            Branch::Symmetric
+            (Branch::Symmetric, Symmetry::Symmetric)
         };
-        let g = guess::from_simulation(&model, br, s.orbit_dt_s, 20000.0).ok()?;
+        let sigma = leading(&modes(&model).ok()?, sym)?.growth_rate_1_s;
+        if sigma <= 0.0 || 1e5f64.ln() / (2.0 * sigma) > FRESH_T_MAX_S {
+            return None;
+        }
+
+        let g = guess::from_simulation(&model, br, s.orbit_dt_s, FRESH_T_MAX_S).ok()?;
         let opts = ShootingOptions {
             dt_s: s.orbit_dt_s,
             ..ShootingOptions::default()

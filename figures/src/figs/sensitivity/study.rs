@@ -28,6 +28,7 @@
 //! the paper's "non-moving"); its root is where `σ_as = 0`, and the
 //! hypothesis is evaluated 1 % beyond it, on the resting side.
 
+use super::branch;
 use super::keys::{Hypothesis, KeyNumbers, OrbitSource, Param, Part, Path};
 use crate::figs::report::{judge, Claim, Verdict};
 use rayon::prelude::*;
@@ -224,6 +225,8 @@ pub struct Root {
     pub evaluations: usize,
     /// Every key number at the hypothesis the root stands for ([`root_factor`]).
     pub numbers: Option<KeyNumbers>,
+    /// Why no root was found, computed ([`branch::scan`]; empty when found).
+    pub why: String,
 }
 
 fn part_of(key: &str) -> Part {
@@ -260,33 +263,47 @@ pub fn find_root(
     let g0 = q0 - target;
     let slope = elasticity * q0; // dq / d ln p
     let x_lin = -g0 / slope;
-    let done = |path: &mut Path, factor: f64, status: &'static str, evaluations: usize| {
-        let numbers = factor.is_finite().then(|| {
-            path.eval(
-                root_factor(claim, factor).ln(),
-                &[
-                    Part::Stability,
-                    Part::Symmetric,
-                    Part::Rest,
-                    Part::Orbit,
-                    Part::Fig3,
-                ],
-            )
-        });
-        Root {
-            claim,
-            param,
-            factor,
-            status,
-            evaluations,
-            numbers,
-        }
-    };
+    let done =
+        |path: &mut Path, factor: f64, status: &'static str, evaluations: usize, why: String| {
+            let numbers = factor.is_finite().then(|| {
+                path.eval(
+                    root_factor(claim, factor).ln(),
+                    &[
+                        Part::Stability,
+                        Part::Symmetric,
+                        Part::Rest,
+                        Part::Orbit,
+                        Part::Fig3,
+                    ],
+                )
+            });
+            Root {
+                claim,
+                param,
+                factor,
+                status,
+                evaluations,
+                numbers,
+                why,
+            }
+        };
     if !x_lin.is_finite() {
-        return done(&mut path, f64::NAN, "insensitive", 0);
+        let why = format!("`{key}` does not change with {} at the base", param.name());
+        return done(&mut path, f64::NAN, "insensitive", 0, why);
     }
     if x_lin > 2.0 * hi || x_lin < 2.0 * lo {
-        return done(&mut path, f64::NAN, "out of range (linear estimate)", 0);
+        let why = format!(
+            "the linear estimate, factor {:.3e} from the elasticity {elasticity:.4}, lies beyond \
+             twice the range in ln p",
+            x_lin.exp()
+        );
+        return done(
+            &mut path,
+            f64::NAN,
+            "out of range (linear estimate)",
+            0,
+            why,
+        );
     }
     // Secant iteration from (0, g0) and the clamped linear estimate.
     let (mut x0, mut gx0) = (0.0, g0);
@@ -300,12 +317,51 @@ pub fn find_root(
             halvings += 1;
         }
         if g1.is_nan() {
-            let e = evals;
-            return done(&mut path, f64::NAN, "not measurable on the way", e);
+            // The key stops being measurable before x_first: scan the
+            // path there for a root or the reason there is none.
+            let pe = src.spec.params.pe;
+            let x_bad = x1;
+            let (sc, n) = branch::scan(
+                &mut path,
+                param,
+                key,
+                target,
+                parts[0],
+                q0,
+                x_bad,
+                [lo, hi],
+                pe,
+                src.spec.rest_pe,
+            );
+            let e = evals + n;
+            return match sc {
+                branch::Scan::NoRoot(why) => done(
+                    &mut path,
+                    f64::NAN,
+                    "no root before the branch ends",
+                    e,
+                    why,
+                ),
+                branch::Scan::Bracket(b) => {
+                    let (x, m) = illinois(&mut path, &parts, key, target, b);
+                    if x.is_finite() {
+                        done(
+                            &mut path,
+                            x.exp(),
+                            "found (branch scan)",
+                            e + m,
+                            String::new(),
+                        )
+                    } else {
+                        let why = "the branch scan's bracket met an unmeasurable point".into();
+                        done(&mut path, f64::NAN, "not measurable on the way", e + m, why)
+                    }
+                }
+            };
         }
         if g1 == 0.0 {
             let e = evals;
-            return done(&mut path, x1.exp(), "found", e);
+            return done(&mut path, x1.exp(), "found", e, String::new());
         }
         let x2 = (x1 - g1 * (x1 - x0) / (g1 - gx0)).clamp(lo, hi);
         if !x2.is_finite() {
@@ -314,15 +370,52 @@ pub fn find_root(
         if (x2 - x1).abs() <= 1e-4 {
             let e = evals;
             return if x2 == x1 && (x1 == lo || x1 == hi) && g1.signum() == g0.signum() {
-                done(&mut path, f64::NAN, "no root in range", e)
+                let why = format!(
+                    "`{key}` = {:.6} at the range end (factor {:.4}), still on the base's side \
+                     of {target}",
+                    g1 + target,
+                    x1.exp()
+                );
+                done(&mut path, f64::NAN, "no root in range", e, why)
             } else {
-                done(&mut path, x2.exp(), "found", e)
+                done(&mut path, x2.exp(), "found", e, String::new())
             };
         }
         (x0, gx0, x1) = (x1, g1, x2);
     }
     let e = evals;
-    done(&mut path, f64::NAN, "secant did not converge", e)
+    let why = "12 secant steps without |Δ ln f| ≤ 1e-4".into();
+    done(&mut path, f64::NAN, "secant did not converge", e, why)
+}
+
+/// Illinois regula falsi ([`super::hss::Illinois`]) on `[x_a, x_b]` with
+/// `g = q − q*` of opposite signs at the ends (`b = [x_a, g_a, x_b, g_b]`),
+/// to `|Δx| ≤ 1e-4`; returns `(x, evaluations)`, `x = NaN` if an evaluation
+/// is not measurable.
+fn illinois(path: &mut Path, parts: &[Part], key: &str, target: f64, b: [f64; 4]) -> (f64, usize) {
+    if b[1] == 0.0 {
+        return (b[0], 0);
+    }
+    let (lo, hi) = if b[0] < b[2] {
+        (b[0..2].to_vec(), b[2..4].to_vec())
+    } else {
+        (b[2..4].to_vec(), b[0..2].to_vec())
+    };
+    let mut it = super::hss::Illinois::new(lo[0], lo[1], hi[0], hi[1]);
+    let mut evals = 0;
+    while it.b - it.a > 1e-4 && evals < 40 {
+        let m = it.propose();
+        let gm = path.eval(m, parts).get(key) - target;
+        evals += 1;
+        if !gm.is_finite() {
+            return (f64::NAN, evals);
+        }
+        if gm == 0.0 {
+            return (m, evals);
+        }
+        it.update(m, gm, gm.signum() == it.gb.signum());
+    }
+    (0.5 * (it.a + it.b), evals)
 }
 
 /// Every root search of [`TO_FIX`] × [`Param::ALL`], in parallel.

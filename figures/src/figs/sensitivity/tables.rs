@@ -58,6 +58,18 @@ fn hypothesis_rows(out: &mut String, rows: &[&HypothesisRow], first: &str) {
     }
 }
 
+/// The computed reason of every row without a root (or a variant without an orbit).
+fn why_lines(out: &mut String, rows: &[&HypothesisRow]) {
+    let with: Vec<&&HypothesisRow> = rows.iter().filter(|r| !r.why.is_empty()).collect();
+    if with.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "\nWhy (computed):\n");
+    for r in with {
+        let _ = writeln!(out, "- {}: {}", r.parameter, r.why);
+    }
+}
+
 /// The whole document.
 pub fn render(s: &Study) -> String {
     let mut out = String::new();
@@ -151,6 +163,7 @@ pub fn render(s: &Study) -> String {
             }
         );
         hypothesis_rows(&mut out, &rows, "parameter");
+        why_lines(&mut out, &rows);
         out.push('\n');
     }
     let _ = writeln!(
@@ -160,6 +173,7 @@ pub fn render(s: &Study) -> String {
     );
     let rows: Vec<&HypothesisRow> = s.variants.iter().collect();
     hypothesis_rows(&mut out, &rows, "variant");
+    why_lines(&mut out, &rows);
     let _ = writeln!(out, "\nStudy computed in {:.1} s:", s.wall_s);
     for (name, t, m) in &s.phases {
         let _ = writeln!(
