@@ -20,6 +20,7 @@
 use crate::error::{Error, Result};
 use crate::linalg::Dense;
 use crate::model::Model;
+use crate::orbit::symmetry::Basis;
 use crate::params::Params;
 use faer::Par;
 use serde::Serialize;
@@ -196,9 +197,113 @@ pub struct Critical {
     pub onset_period_s: Option<f64>,
 }
 
+/// The HSS Jacobian of one symmetry class as an affine function of Pe:
+/// `A(Pe) = A_0 + Pe A_1` with `A = Q^T J Q`, `Q` the orthonormal basis of
+/// the class's part of `W` ([`crate::orbit::symmetry::Basis`]: `W_s`,
+/// dimension `N - 2`, or `W_a`, dimension `N - 1`).
+///
+/// **Why this is the class's spectrum.** `J` commutes with the reflection
+/// `R`, so it maps each class (`R v = ±v`) into itself. The neutral vectors
+/// (shift, strain) span `ker J` and the total regulator `qᵀδc` is conserved
+/// (`q̂ᵀ J = 0`), so in the basis `B = [Q_s | Q_a | ê_shift | ê_strain | q̂]`
+/// the matrix `Bᵀ J B` is block triangular with zero diagonal blocks at the
+/// three neutral vectors and `Q_sᵀ J Q_s`, `Q_aᵀ J Q_a` on the rest: their
+/// eigenvalues are exactly the non-trivial eigenvalues of `J`, split by
+/// class, with the trivial null modes excluded by construction (what
+/// [`modes`] does by projecting eigenvectors). **Why affine.** Pe enters `J`
+/// only through `T'(c_0) = -Pe D_c β / (1 + c_0)²` (every variant rescales
+/// Pe linearly), and `J` is linear in that slope; so `A_0 = A(0)` and
+/// `A_1 = A(1) - A(0)` are built once and each Pe costs one `(N-2)²` axpy and
+/// one eigenvalue computation (no eigenvectors) of an `N × N` matrix instead
+/// of a model, a Jacobian and a `2N × 2N` eigen-decomposition with vectors.
+#[derive(Debug, Clone)]
+pub struct ClassJacobian {
+    /// Symmetry class.
+    pub symmetry: Symmetry,
+    a0: Dense,
+    a1: Dense,
+}
+
+impl ClassJacobian {
+    /// Build `A_0`, `A_1` for `base` (its `pe` is ignored) and `symmetry`.
+    pub fn new(base: &Params, symmetry: Symmetry) -> Result<Self> {
+        let mut p = base.clone();
+        p.pe = 0.0;
+        let m0 = Model::new(p.clone())?;
+        p.pe = 1.0;
+        let m1 = Model::new(p)?;
+        let j0 = jacobian(&m0);
+        let mut j1 = jacobian(&m1);
+        j1.data.iter_mut().zip(&j0.data).for_each(|(a, b)| *a -= b);
+        let basis = Basis::new(&m0);
+        let cols = match symmetry {
+            Symmetry::Symmetric => &basis.sym,
+            Symmetry::Antisymmetric => &basis.anti,
+        };
+        let (rows, k) = (2 * m0.n(), cols.len());
+        let mut q = Dense::zeros(rows, k);
+        let mut qt = Dense::zeros(k, rows);
+        for (c, v) in cols.iter().enumerate() {
+            for (r, &x) in v.iter().enumerate() {
+                q[(r, c)] = x;
+                qt[(c, r)] = x;
+            }
+        }
+        Ok(ClassJacobian {
+            symmetry,
+            a0: qt.matmul(&j0.matmul(&q)),
+            a1: qt.matmul(&j1.matmul(&q)),
+        })
+    }
+
+    /// `A(pe) = A_0 + pe A_1` (the class block at `pe`).
+    pub fn at(&self, pe: f64) -> Dense {
+        let mut a = self.a0.clone();
+        a.data
+            .iter_mut()
+            .zip(&self.a1.data)
+            .for_each(|(x, y)| *x += pe * y);
+        a
+    }
+
+    /// The class's non-trivial eigenvalues at `pe` as `(Re λ, Im λ)` (1/s).
+    pub fn eigenvalues(&self, pe: f64) -> Result<Vec<(f64, f64)>> {
+        faer::set_global_parallelism(Par::Seq);
+        let ev = self
+            .at(pe)
+            .to_faer()
+            .eigenvalues()
+            .map_err(|e| Error::LinearAlgebra(format!("eigenvalues failed: {e:?}")))?;
+        Ok(ev.iter().map(|z| (z.re, z.im)).collect())
+    }
+
+    /// The class's leading mode at `pe`: (growth rate 1/s, period s;
+    /// infinite for a real eigenvalue); `(-∞, ∞)` if the class is empty.
+    pub fn leading(&self, pe: f64) -> Result<(f64, f64)> {
+        let mut best = (f64::NEG_INFINITY, f64::INFINITY);
+        // Largest Re λ; between a conjugate pair (equal Re) the period is the same.
+        for (re, im) in self.eigenvalues(pe)? {
+            if re > best.0 {
+                let w = im.abs();
+                let period = if w > 0.0 {
+                    2.0 * std::f64::consts::PI / w
+                } else {
+                    f64::INFINITY
+                };
+                best = (re, period);
+            }
+        }
+        Ok(best)
+    }
+}
+
 /// `Pe_cr` for `symmetry`: the smallest `Pe` in `[pe_lo, pe_hi]` where the
 /// leading mode of that class has zero growth rate, by a scan in steps of
-/// `scan_step` followed by bisection to `tol`.
+/// `scan_step` (the first step whose growth rate is positive brackets it)
+/// followed by the Illinois variant of regula falsi on the bracket until it
+/// is at most `tol` wide; `Pe_cr` is the bracket's midpoint (error ≤ `tol/2`,
+/// as the bisection this replaced). Growth rates come from
+/// [`ClassJacobian`] (the class's block only).
 pub fn critical_pe(
     base: &Params,
     symmetry: Symmetry,
@@ -207,33 +312,30 @@ pub fn critical_pe(
     scan_step: f64,
     tol: f64,
 ) -> Result<Critical> {
-    let growth = |pe: f64| -> Result<(f64, f64)> {
-        let mut p = base.clone();
-        p.pe = pe;
-        let model = Model::new(p)?;
-        let ms = modes(&model)?;
-        Ok(leading(&ms, symmetry)
-            .map(|m| (m.growth_rate_1_s, m.period_s))
-            .unwrap_or((f64::NEG_INFINITY, f64::INFINITY)))
-    };
+    let cj = ClassJacobian::new(base, symmetry)?;
+    let growth = |pe: f64| cj.leading(pe);
     let mut a = pe_lo;
-    let (ga, _) = growth(a)?;
+    let (mut ga, _) = growth(a)?;
     if ga > 0.0 {
         return Err(Error::Invalid(format!(
             "the HSS is already unstable ({symmetry:?}) at the lower bracket Pe = {pe_lo}"
         )));
     }
     let mut b = a;
+    let mut gb = f64::NAN;
     let mut found = false;
     while b < pe_hi {
         let next = (b + scan_step).min(pe_hi);
-        if growth(next)?.0 > 0.0 {
+        let gn = growth(next)?.0;
+        if gn > 0.0 {
             a = b;
             b = next;
+            gb = gn;
             found = true;
             break;
         }
         b = next;
+        ga = gn;
     }
     if !found {
         return Ok(Critical {
@@ -242,21 +344,61 @@ pub fn critical_pe(
             onset_period_s: None,
         });
     }
-    while b - a > tol {
-        let m = 0.5 * (a + b);
-        if growth(m)?.0 > 0.0 {
-            b = m;
-        } else {
-            a = m;
-        }
-    }
-    let pe = 0.5 * (a + b);
+    let (pe, _) = illinois(&growth, (a, ga), (b, gb), tol)?;
     let (_, period) = growth(pe)?;
     Ok(Critical {
         symmetry,
         pe_cr: Some(pe),
         onset_period_s: Some(period),
     })
+}
+
+/// Illinois regula falsi on a bracket `g(a) <= 0 < g(b)` until `b - a <= tol`;
+/// returns the final bracket's midpoint and the number of evaluations. Each
+/// iterate is kept at least `min(tol/2, (b-a)/4)` inside the bracket, so
+/// once the secant has found the root to within `tol/2` the next iterate
+/// lands on the root's other side and closes the bracket (without that
+/// guard regula falsi converges from one side only and the width never
+/// drops below `tol`). Non-finite values (a class with no mode) fall back
+/// to the midpoint.
+pub fn illinois<F>(
+    g: &F,
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
+    tol: f64,
+) -> Result<(f64, usize)>
+where
+    F: Fn(f64) -> Result<(f64, f64)>,
+{
+    let mut evals = 0;
+    let mut side = 0i8;
+    while b - a > tol {
+        let h = (0.5 * tol).min(0.25 * (b - a));
+        let secant = (a * fb - b * fa) / (fb - fa);
+        let x = if secant.is_finite() {
+            secant.clamp(a + h, b - h)
+        } else {
+            0.5 * (a + b)
+        };
+        let fx = g(x)?.0;
+        evals += 1;
+        if fx > 0.0 {
+            b = x;
+            fb = fx;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = x;
+            fa = fx;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Ok((0.5 * (a + b), evals))
 }
 
 #[cfg(test)]
