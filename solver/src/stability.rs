@@ -297,6 +297,17 @@ impl ClassJacobian {
     }
 }
 
+/// The largest non-trivial HSS growth rate `max Re λ` (1/s) at `params`
+/// (both classes' blocks, [`ClassJacobian`]): the first entry of [`modes`]
+/// without the `2N × 2N` eigen-decomposition; `-∞` if there is no mode.
+pub fn max_growth_rate(params: &Params) -> Result<f64> {
+    let mut g = f64::NEG_INFINITY;
+    for sym in [Symmetry::Symmetric, Symmetry::Antisymmetric] {
+        g = g.max(ClassJacobian::new(params, sym)?.leading(params.pe)?.0);
+    }
+    Ok(g)
+}
+
 /// `Pe_cr` for `symmetry`: the smallest `Pe` in `[pe_lo, pe_hi]` where the
 /// leading mode of that class has zero growth rate, by a scan in steps of
 /// `scan_step` (the first step whose growth rate is positive brackets it)

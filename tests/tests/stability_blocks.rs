@@ -136,3 +136,16 @@ fn illinois_closes_the_bracket_faster_than_bisection() {
     println!("illinois: {evals} evaluations");
     assert!(evals < 15, "{evals} evaluations");
 }
+
+#[test]
+fn max_growth_rate_is_the_leading_full_mode() {
+    for (gamma, pe) in [(1e-5, 4.0), (1e-5, 9.0), (1e-3, 6.0), (0.0, 12.0)] {
+        let mut p = params(48, gamma);
+        p.pe = pe;
+        let full = modes(&Model::new(p.clone()).unwrap()).unwrap()[0].growth_rate_1_s;
+        let fast = solver::stability::max_growth_rate(&p).unwrap();
+        let bound = 1e4 * f64::EPSILON * jac_scale(&p); // as in the block test above
+        println!("γ {gamma:e} Pe {pe}: {fast:+.12e} vs {full:+.12e}");
+        assert!((fast - full).abs() < bound, "{fast} vs {full}");
+    }
+}

@@ -2,7 +2,7 @@
 //! of 1e-6 against the reference, and how fast.
 
 use super::run::{timed, window_period_range};
-use super::setting::{setting_label, Setting};
+use super::setting::{setting_label, Plan, Setting};
 use super::starts::Starts;
 use solver::driver::RunStats;
 use solver::Scene;
@@ -13,6 +13,7 @@ pub(super) type Candidate = (Setting, f64, f64, RunStats);
 
 /// The candidates, and the period (s) of the first and second reference.
 pub(super) fn candidates(
+    plan: &Plan,
     scene: &Scene,
     starts: &Starts,
     log: &dyn Fn(String),
@@ -39,7 +40,7 @@ pub(super) fn candidates(
                 dt_s: dt,
                 rtol,
             };
-            let o = match timed(&starts.long, scene, &s) {
+            let o = match timed(&starts.long, scene, &s, plan.repeats) {
                 Ok(o) => o,
                 Err(e) => {
                     log(format!("fig1 4000 s {}: {e}", setting_label(&s)));

@@ -10,7 +10,7 @@
 //!   `t = 3000 s` of the Fig. 1 run, recomputed here by the first reference
 //!   and interpolated (barycentric, spectrally accurate) to each grid;
 //! - `irregular`: Pe = 9.5, `[1000, 1020] s` from a state at `t = 1000 s`
-//!   (ark436l2sa N 48, rtol 1e-6: it only has to lie on the attractor);
+//!   (`Plan::prefix`: it only has to lie on the attractor);
 //!   20 s is shorter than the Lyapunov time, which is measured
 //!   (`lyapunov_time_s` in the summary: 26.5 s in the full bench), so the
 //!   errors there measure accuracy, not chaotic amplification;
@@ -28,11 +28,14 @@
 //! (symmetric) where defined; `error = max(err_c, err_u_rel, err_pos_rel)`.
 //!
 //! **Work:** wall time of the stepping plus set-up (factorisations, φ's),
-//! the minimum over 3 runs after a warm-up for runs under 0.5 s, else one
-//! run; steps, right-hand-side evaluations, rejected steps.
+//! for runs under 0.5 s the minimum over the first run and 3 more (1 more
+//! in the quick bench: `repeats` column), else one run; steps,
+//! right-hand-side evaluations, rejected steps.
 //!
-//! `--quick` (CI, < 60 s): N 32/48, reference N 64 at rtol 1e-8, 100 s
-//! windows (paper point on 10 s), fewer settings.
+//! `--quick` (CI and `figures`, ~20 s CPU): N 32/48, reference N 64 at
+//! rtol 1e-8, 100 s windows (paper point on 10 s), fewer settings, one
+//! repeat of a short run, and the Pe 9.5 prefix by ars443 N 48 dt 0.1 s
+//! instead of ark436l2sa rtol 1e-6 (`setting::Plan`).
 //!
 //! **Stages** (one file each): [`setting`] (what runs: settings and the
 //! full/quick plan), [`run`] (one timed run and its errors), [`starts`]
@@ -100,7 +103,7 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
     let starts = starts::prepare(&plan, &scene, &log)?;
     let windows = windows::windows(&plan, &scene, &starts);
     let (rows, ref_err) = windows::measure(&plan, &scene, &windows, &log)?;
-    let (candidates, period_ref, period_ref2) = fig1_target::candidates(&scene, &starts, &log);
+    let (candidates, period_ref, period_ref2) = fig1_target::candidates(&plan, &scene, &starts, &log);
     output::write_outputs(&data_dir, &plot_stem, &rows, quick)?;
 
     let measured = summary::Measured {

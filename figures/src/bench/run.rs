@@ -95,15 +95,22 @@ pub(super) fn once(
     ))
 }
 
-/// Run, repeating (min wall time) when a run is short.
-pub(super) fn timed(w: &Window, scene: &Scene, s: &Setting) -> Result<RunOutcome, FigError> {
+/// Run, and when the run is short (< 0.5 s) repeat it `repeats` times
+/// more; the wall time is the minimum over all runs (the first one, which
+/// also warms the caches, included) and `repeats` records the extra runs.
+pub(super) fn timed(
+    w: &Window,
+    scene: &Scene,
+    s: &Setting,
+    repeats: u32,
+) -> Result<RunOutcome, FigError> {
     let (mut best, _) = once(w, scene, s, None)?;
-    if best.wall_s < 0.5 {
-        for _ in 0..3 {
+    if best.wall_s < 0.5 && repeats > 0 {
+        for _ in 0..repeats {
             let (o, _) = once(w, scene, s, None)?;
             best.wall_s = best.wall_s.min(o.wall_s);
         }
-        best.repeats = 3;
+        best.repeats = repeats;
     }
     Ok(best)
 }

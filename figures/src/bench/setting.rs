@@ -84,6 +84,16 @@ pub(super) struct Plan {
     pub(super) paper_window_s: f64,
     /// Span of the Lyapunov twins (s).
     pub(super) lyapunov_s: f64,
+    /// Extra runs of a short (< 0.5 s) timed run, the minimum wall time
+    /// taken: 3 in the full bench, 1 in the quick one (its timings are
+    /// noisier; what it measures is the same).
+    pub(super) repeats: u32,
+    /// The setting that takes the Pe 9.5 run from the initial perturbation
+    /// to a state on the attractor at 1000 s (it only has to get there, not
+    /// accurately): ark436l2sa N 48 rtol 1e-6 in the full bench (~5 s
+    /// CPU); in the quick one ars443 N 48 dt 0.1 s, Fig. 3's own setting at
+    /// Pe 9.5 (stable there for 10 000 s in every Fig. 3 cell; ~0.3 s).
+    pub(super) prefix: Setting,
 }
 
 impl Plan {
@@ -108,6 +118,17 @@ impl Plan {
             window_s,
             paper_window_s,
             lyapunov_s: if quick { 150.0 } else { 300.0 },
+            repeats: if quick { 1 } else { 3 },
+            prefix: if quick {
+                Setting {
+                    scheme: "ars443",
+                    n: 48,
+                    dt_s: 0.1,
+                    rtol: None,
+                }
+            } else {
+                reference(48, 1e-6)
+            },
         }
     }
 }

@@ -3,7 +3,7 @@
 //! at 3000 s), the irregular state at Pe 9.5, and the Lyapunov exponent there.
 
 use super::run::{maxdiff, once, RunOutcome, Signal, Window};
-use super::setting::{setting_label, Plan, Setting};
+use super::setting::{setting_label, Plan};
 use crate::error::FigError;
 use solver::driver::{run, RunConfig};
 use solver::{Model, Params, Scene, State};
@@ -64,14 +64,12 @@ pub(super) fn prepare(
         period_of: None,
     };
     // The prefix only has to reach the attractor, not to be accurate.
-    let prefix = Setting {
-        scheme: "ark436l2sa",
-        n: 48,
-        dt_s: 0.05,
-        rtol: Some(1e-6),
-    };
-    let (po, _) = once(&pre, scene, &prefix, None)?;
-    log(format!("Pe 9.5 prefix in {:.1} s", po.wall_s));
+    let (po, _) = once(&pre, scene, &plan.prefix, None)?;
+    log(format!(
+        "Pe 9.5 prefix {} in {:.1} s",
+        setting_label(&plan.prefix),
+        po.wall_s
+    ));
     let irregular = (po.model.clone(), po.end.clone());
     let lyapunov_per_s = lyapunov(&pe95, &irregular, plan.lyapunov_s)?;
     log(format!("Lyapunov exponent {lyapunov_per_s:.4} 1/s"));

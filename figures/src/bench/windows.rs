@@ -104,7 +104,7 @@ pub(super) fn measure(
             });
         }
         for s in list {
-            let o = match timed(w, scene, &s) {
+            let o = match timed(w, scene, &s, plan.repeats) {
                 Ok(o) => o,
                 Err(e) => {
                     log(format!("{} {}: {e}", w.name, setting_label(&s)));

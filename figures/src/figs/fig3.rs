@@ -4,8 +4,9 @@
 //!
 //! **Cells.** Every `(γ, Pe)` of the grid is one cell. Its class:
 //! - `HSS`: the homogeneous steady state is linearly stable
-//!   (`solver::stability::modes` at the cell's `N`: every non-trivial
-//!   eigenvalue has `Re λ < 0`); not simulated;
+//!   (`solver::stability::max_growth_rate` at the cell's `N`, the two
+//!   symmetry blocks of the Jacobian: every non-trivial eigenvalue has
+//!   `Re λ < 0`); not simulated;
 //! - otherwise the cell's scene is run for `t_end_s` (10 000 s) and the
 //!   droplet position `X(0, t)` after the transient is classified by
 //!   [`solver::spectrum::excited_modes`]: `non-moving` (`K = 0`), `regular`
@@ -78,8 +79,8 @@ use serde::Deserialize;
 use solver::ensemble::{batch_key, batchable, run_batch, CycleCriteria};
 use solver::record::simulate;
 use solver::spectrum::{excited_modes_after, Criteria, Motion};
-use solver::stability::{critical_pe, modes, Symmetry};
-use solver::{Model, Scene};
+use solver::stability::{critical_pe, max_growth_rate, Symmetry};
+use solver::Scene;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -85,12 +85,7 @@ pub struct CellResult {
 
 /// The largest growth rate of the HSS (1/s) at a cell's parameters.
 pub fn hss_growth(scene: &Scene) -> Result<f64, FigError> {
-    let model = Model::new(scene.params.clone())?;
-    let ms = modes(&model)?;
-    Ok(ms
-        .first()
-        .map(|m| m.growth_rate_1_s)
-        .unwrap_or(f64::NEG_INFINITY))
+    Ok(max_growth_rate(&scene.params)?)
 }
 
 /// What the analysis of one simulated cell gives (over its analysis window).
