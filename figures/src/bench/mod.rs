@@ -103,7 +103,8 @@ pub fn bench(quick: bool, out: Option<PathBuf>) -> Result<(), FigError> {
     let starts = starts::prepare(&plan, &scene, &log)?;
     let windows = windows::windows(&plan, &scene, &starts);
     let (rows, ref_err) = windows::measure(&plan, &scene, &windows, &log)?;
-    let (candidates, period_ref, period_ref2) = fig1_target::candidates(&plan, &scene, &starts, &log);
+    let (candidates, period_ref, period_ref2) =
+        fig1_target::candidates(&plan, &scene, &starts, &log);
     output::write_outputs(&data_dir, &plot_stem, &rows, quick)?;
 
     let measured = summary::Measured {

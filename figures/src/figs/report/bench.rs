@@ -84,8 +84,10 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
         let _ = writeln!(
             out,
             "**Quick bench** (`--quick`: N 32/48, reference N 64 at rtol 1e-8, \
-             100 s windows, the paper scheme on 10 s, fewer settings): the numbers \
-             below are indicative only; the full bench replaces them.\n"
+             100 s windows, the paper scheme on 10 s, fewer settings, a short run \
+             timed as the minimum of 2 runs instead of 4, the Pe 9.5 start state \
+             from an ars443 N 48 dt 0.1 s prefix): the numbers below are indicative \
+             only; the full bench replaces them.\n"
         );
     }
     let _ = writeln!(out, "![work_precision](figures/{plot}.png)\n");
@@ -397,6 +399,11 @@ fn lyapunov_side_by_side(
     } else {
         "300 s"
     };
+    let prefix = if quick {
+        "an ars443 N 48 dt 0.1 s prefix (quick bench)"
+    } else {
+        "an ark436l2sa prefix"
+    };
     let _ = writeln!(
         out,
         "Two estimates of this exponent appear in the report, from two different \
@@ -404,7 +411,7 @@ fn lyapunov_side_by_side(
          | estimate | λ (1/s) | start on the attractor | resolution | separation measured | fit |\n\
          |---|---|---|---|---|---|\n\
          | bench (`lyapunov_exponent_per_s`, this section) | {} | state at t = 1000 s \
-         of an ark436l2sa prefix | N 48, ars443, dt 0.01 s | max \\|Δc\\| over the grid, \
+         of {prefix} | N 48, ars443, dt 0.01 s | max \\|Δc\\| over the grid, \
          twins 1e-8 apart in c | two-point slope of ln max\\|Δc\\| from 20 s after the start \
          to saturation (1e-2) or the end of the {window} window |\n\
          | Fig. 4 (`lyapunov_per_s`, claim `fig4.chaos`) | {} | state at t = 2000 s of \
