@@ -95,28 +95,30 @@ pub fn scan(
         evals += 1;
         path.eval(x, &parts)
     };
-    // Samples (x, q) of the measurable branch, from the base outwards.
+    // Samples (x, q) of the measurable branch, from the base outwards, and
+    // the nearest unmeasurable point with its key numbers.
     let mut ok: Vec<(f64, f64)> = vec![(0.0, q0)];
     let mut bad = (x_bad, None::<KeyNumbers>);
-    for i in 1..=SCAN_POINTS {
-        let x = x_bad * i as f64 / (SCAN_POINTS + 1) as f64;
+    let mut sample = |path: &mut Path, x: f64, ok: &mut Vec<(f64, f64)>| -> Option<KeyNumbers> {
         let k = eval(path, x);
         let q = k.get(key);
         if q.is_finite() {
             ok.push((x, q));
+            None
         } else {
+            Some(k)
+        }
+    };
+    for i in 1..=SCAN_POINTS {
+        let x = x_bad * i as f64 / (SCAN_POINTS + 1) as f64;
+        if let Some(k) = sample(path, x, &mut ok) {
             bad = (x, Some(k));
             break;
         }
     }
     for _ in 0..END_BISECTIONS {
-        let xa = ok.last().map_or(0.0, |s| s.0);
-        let x = 0.5 * (xa + bad.0);
-        let k = eval(path, x);
-        let q = k.get(key);
-        if q.is_finite() {
-            ok.push((x, q));
-        } else {
+        let x = 0.5 * (ok.last().map_or(0.0, |s| s.0) + bad.0);
+        if let Some(k) = sample(path, x, &mut ok) {
             bad = (x, Some(k));
         }
     }

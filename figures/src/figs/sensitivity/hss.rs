@@ -5,9 +5,8 @@
 
 use super::keys::{Hypothesis, KeyNumbers};
 use super::StudySpec;
-use solver::model::Model;
 use solver::params::Params;
-use solver::stability::{leading, modes, Symmetry};
+use solver::stability::{max_growth_rate, ClassJacobian, Symmetry};
 
 pub(super) fn stability(s: &StudySpec, h: &Hypothesis, k: &mut KeyNumbers) {
     for (sym, name) in [
@@ -31,26 +30,10 @@ pub(super) fn fig3(s: &StudySpec, h: &Hypothesis, k: &mut KeyNumbers) {
     k.set("max_growth_gamma_1e-2_1_s", worst);
 }
 
-/// The largest growth rate of any non-trivial HSS mode at `p` (`NaN` if invalid).
+/// The largest growth rate of any non-trivial HSS mode at `p` (`NaN` if
+/// invalid), from the two class blocks ([`max_growth_rate`]).
 fn max_growth(p: &Params) -> f64 {
-    match Model::new(p.clone()).and_then(|m| modes(&m)) {
-        Ok(ms) => ms
-            .iter()
-            .map(|m| m.growth_rate_1_s)
-            .fold(f64::NEG_INFINITY, f64::max),
-        Err(_) => f64::NAN,
-    }
-}
-
-/// The leading growth rate and period of `sym` at `p` (`-inf` if the class is empty).
-fn class_growth(p: &Params, sym: Symmetry) -> (f64, f64) {
-    let ok = Model::new(p.clone()).and_then(|m| modes(&m));
-    match ok {
-        Ok(ms) => leading(&ms, sym)
-            .map(|m| (m.growth_rate_1_s, m.period_s))
-            .unwrap_or((f64::NEG_INFINITY, f64::INFINITY)),
-        Err(_) => (f64::NAN, f64::NAN),
-    }
+    max_growth_rate(p).unwrap_or(f64::NAN)
 }
 
 /// The critical nominal Péclet number of `sym` and the onset period there:
@@ -65,7 +48,16 @@ pub fn pe_critical(
     pe_max: f64,
     tol: f64,
 ) -> (f64, f64) {
-    let g = |pe: f64| class_growth(&h.params(base, pe, gamma), sym);
+    // The class block, affine in the actual Pe ([`ClassJacobian`]; a factor
+    // on Pe scales the nominal Pe, so the actual one is read off the
+    // hypothesis' parameters): one N × N eigenvalue problem per Pe.
+    let Ok(cj) = ClassJacobian::new(&h.params(base, 1.0, gamma), sym) else {
+        return (f64::NAN, f64::NAN);
+    };
+    let g = |pe: f64| {
+        cj.leading(h.params(base, pe, gamma).pe)
+            .unwrap_or((f64::NAN, f64::NAN))
+    };
     let (mut a, mut ga) = (step, g(step).0);
     if ga.is_nan() || ga >= 0.0 {
         return (f64::NAN, f64::NAN);
