@@ -9,12 +9,13 @@
 //! orbit's antisymmetric |μ| is 1.0157 (N 48): a margin of 1.6e-2 against a
 //! discretisation effect on |μ| of ~4e-5 (third order in dt: ≤ 4e-6 from dt
 //! 0.05 to 0.025, `orbit_floquet.rs`, so ≲ 8 · 4.6e-6 at dt 0.1) and of
-//! ~1e-4 from N 32 to 48. The orbit test costs about 1.6 min of CPU and is
-//! `#[ignore]`d (run it with `--ignored`).
+//! ~1e-4 from N 32 to 48. The leading multipliers' error estimates (≤ 1e-6,
+//! `mu_tol`) are far below that margin. The orbit test costs ~3 s (Newton–
+//! Picard with leading multipliers, `figures/src/figs/attractors/orbits.rs`).
 
-use figures::figs::attractors::orbits::{row_class, Newton, RowCell, Status};
+use figures::figs::attractors::orbits::{row_class, RowCell, Status};
 use figures::figs::attractors::verdict::{verdict, Verdict};
-use figures::figs::attractors::window::{stationarity, Test};
+use figures::figs::attractors::window::{stationarity, switch_time, Test};
 use porodrop_tests::assert_numbers;
 use solver::orbit::Branch;
 use std::f64::consts::PI;
@@ -54,10 +55,14 @@ fn a_symmetric_to_antisymmetric_switch_at_6000_s_is_found_and_placed() {
     // 44 µm (sampled at 1 s: within max|U| Δt / 2 = 1.4 µm).
     assert!(st.amplitude_um[0] < 13.0 + 22.0, "{st:?}");
     assert!((st.amplitude_um[4] - 44.0).abs() < 1.5, "{st:?}");
-    // The sliding window (2 T = 196 s) reports its centre: the midpoint
-    // 28.5 µm is passed within one window length of 6000 s.
-    let ts = st.switch_time_s.unwrap();
+    // The one switch time (window::switch_time, from the symmetric level
+    // 13 µm, period 98 s): the sliding window (2 T = 196 s) reports its
+    // centre, so the midpoint 28.5 µm is passed within one window length of
+    // 6000 s.
+    let ts = switch_time(&t, &xs, 13.0, 1000.0, 98.0, TEST.floor_amplitude_um).unwrap();
     assert!((ts - 6000.0).abs() <= 2.0 * 98.0, "{ts}");
+    // No switch without a factor-2 change of level.
+    assert_eq!(switch_time(&t, &xs, 40.0, 1000.0, 98.0, 1e-3), None);
 }
 
 #[test]
@@ -99,10 +104,10 @@ fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
     assert!(!st.switching, "{st:?}");
 }
 
-/// About 1.6 min of CPU (96 s measured; two continuations from the Hopf points at N 48 and
-/// four shots): `cargo test -p porodrop-tests --test attractors -- --ignored`.
+/// About 3 s (2.7 s wall measured, loaded): each class's chain starts from a
+/// simulated approach, then Newton–Picard with leading multipliers from the
+/// neighbour.
 #[test]
-#[ignore = "about 1.6 min CPU: run with --ignored"]
 fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
     let cells: Vec<RowCell> = [6.0, 6.5, 7.0]
         .iter()
@@ -113,10 +118,8 @@ fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
             unstable: true,
         })
         .collect();
-    let nw = Newton {
-        tol: 1e-10,
-        max_iterations: 12,
-    };
+    // The committed scene's settings.
+    let nw = figures::figs::attractors::Config::load().unwrap().orbit;
     let sym = row_class(1e-5, Branch::Symmetric, &cells, &nw);
     let anti = row_class(1e-5, Branch::Antisymmetric, &cells, &nw);
     for (k, want) in [
@@ -134,10 +137,22 @@ fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
             assert!(o.residual.unwrap() <= nw.tol, "{o:?}");
         }
     }
-    // The first cell comes from the Hopf continuation, the others from
-    // their neighbours.
-    assert_eq!(sym[0].seed, "hopf_continuation");
-    assert_ne!(sym[2].seed, "hopf_continuation");
+    // The first cell starts its chain (a simulated approach, or the Hopf
+    // continuation if that fails), the others come from their neighbours.
+    for c in [&sym, &anti] {
+        assert!(
+            ["simulation", "hopf_continuation"].contains(&c[0].seed.as_str()),
+            "{}",
+            c[0].seed
+        );
+        for o in &c[1..] {
+            assert!(
+                ["extrapolated", "neighbour"].contains(&o.seed.as_str()),
+                "{}",
+                o.seed
+            );
+        }
+    }
     // Pe 6: the symmetric orbit's antisymmetric exponent is Fig. 1's
     // transition exponent, the antisymmetric orbit Fig. 1's saturated motion
     // (references and tolerances in tests/expected/attractors.toml).
@@ -176,7 +191,11 @@ fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
         position_amplitude_um: Some(40.0),
         c_amplitude: Some(0.3),
         residual: Some(1e-12),
-        tangent_maps: Some(3),
+        passes: Some(3),
+        method: "leading".into(),
+        mu_error: Some(1e-7),
+        steps: None,
+        x0: None,
     };
     let statuses = [
         (Status::NotComputed, Status::NotComputed),

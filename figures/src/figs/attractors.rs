@@ -27,9 +27,11 @@
 //! and their attractor's numbers, the Pe 6.5 table, wall times),
 //! `paper/figures/attractors.{png,svg}`.
 
+pub mod check;
 pub mod draw;
 pub mod orbits;
 pub mod pe65;
+pub mod persist;
 pub mod table;
 pub mod verdict;
 pub mod window;
@@ -59,6 +61,10 @@ pub struct Config {
     pub transients: window::Test,
     /// The Pe 6.5 question.
     pub pe65: pe65::Question,
+    /// Irregular cells with a stable antisymmetric orbit.
+    pub persistence: persist::Probe,
+    /// Cells where the leading multipliers are checked against the dense spectrum.
+    pub dense_check: check::DenseCheck,
 }
 
 impl Config {
@@ -68,6 +74,14 @@ impl Config {
         let bad = |m: &str| Err(FigError::Other(format!("{ID} config: {m}")));
         if !(c.orbit.tol > 0.0 && c.orbit.tol < 1e-3) || c.orbit.max_iterations == 0 {
             return bad("orbit.tol must lie in (0, 1e-3) and orbit.max_iterations be >= 1");
+        }
+        let o = &c.orbit;
+        if o.per_class < 2
+            || o.max_passes == 0
+            || !(o.mu_tol > 0.0 && o.mu_tol < 1e-2)
+            || !(o.sim_t_max_s > 0.0 && o.sim_t_max_s.is_finite())
+        {
+            return bad("orbit.per_class must be >= 2, orbit.max_passes >= 1, orbit.mu_tol in (0, 1e-2) and orbit.sim_t_max_s > 0");
         }
         if c.transients.sub_windows < 3
             || c.transients.sigmas.is_nan()
@@ -81,6 +95,15 @@ impl Config {
             .any(|a| !(*a > 0.0 && *a < 1.0))
         {
             return bad("pe65.seed_amplitudes must lie in (0, 1)");
+        }
+        let p = &c.persistence;
+        let ok = p.seed_perturbation > 0.0
+            && p.seed_perturbation < 0.5
+            && p.tail_s > 0.0
+            && p.t_end_s >= p.tail_s
+            && p.t_end_s.is_finite();
+        if !ok {
+            return bad("persistence.seed_perturbation must lie in (0, 0.5) and 0 < persistence.tail_s <= persistence.t_end_s");
         }
         Ok(c)
     }
@@ -254,14 +277,27 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
                 .and_then(|s| fig3::load_cell(&fig3_cache, s, f3.early_exit.as_ref()));
             let win = run.as_ref().and_then(|r| {
                 let cut = c3.transient_cut_s?;
-                window::stationarity(
+                let t_end = f3.base.run.t_end_s;
+                let mut w = window::stationarity(
                     &r.t_s,
                     &r.position_um,
                     &r.velocity_um_s,
                     cut,
-                    f3.base.run.t_end_s,
+                    t_end,
                     &cfg.transients,
-                )
+                )?;
+                // The one switch time (window.rs): from the symmetric
+                // orbit's level where found, with the antisymmetric period.
+                let tail = (t_end - cut) / cfg.transients.sub_windows as f64;
+                w.switch_time_s = window::switch_time(
+                    &r.t_s,
+                    &r.position_um,
+                    sym.position_amplitude_um.unwrap_or(w.amplitude_um[0]),
+                    tail,
+                    anti.period_s.unwrap_or(w.period_estimate_s),
+                    cfg.transients.floor_amplitude_um,
+                );
+                Some(w)
             });
             if let Some(r) = run {
                 series.insert((g.to_bits(), c3.pe.to_bits()), r);
@@ -293,7 +329,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     crate::io::write_parquet_atomic(&pq, &mut table::frame(&rows)?, &meta)?;
     let stem = figure_dir().join(ID);
     draw::plot(&rows, &stem)?;
-    let p65 = pe65::answer(&cfg.pe65, &rows, &series, cfg.transients.floor_amplitude_um);
+    let p65 = pe65::answer(&cfg.pe65, &rows);
     let mut numbers = BTreeMap::new();
     let mut extra = BTreeMap::new();
     for v in Verdict::ALL {
@@ -318,6 +354,37 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         serde_json::Value::Array(switching.iter().map(|r| table::switch_entry(r)).collect()),
     );
     extra.insert("pe65".into(), p65.table);
+    // Leading against dense multipliers on a few cells (check.rs).
+    let chk = check::run(&rows, &cfg.dense_check, &cfg.orbit);
+    numbers.insert("dense_check_entries".into(), chk.entries.len() as f64);
+    numbers.insert("dense_check_max_abs_mu_diff".into(), chk.max_diff);
+    numbers.insert("dense_check_max_estimate".into(), chk.max_estimate);
+    numbers.insert("dense_check_disagreements".into(), chk.disagreements as f64);
+    extra.insert(
+        "dense_check".into(),
+        serde_json::Value::Array(chk.entries.clone()),
+    );
+    // Irregular cells with a stable antisymmetric orbit (persist.rs).
+    let probes: Vec<serde_json::Value> = rows
+        .iter()
+        .filter_map(|r| {
+            let run = series.get(&(r.cell.gamma_kg_s.to_bits(), r.cell.pe.to_bits()));
+            persist::probe(r, run, &cfg.persistence)
+        })
+        .collect();
+    for a in [
+        "slow_transient",
+        "coexisting_attractor",
+        "undecided",
+        "orbit_not_holding_seeded_run",
+    ] {
+        let k = probes.iter().filter(|p| p["answer"] == a).count();
+        numbers.insert(format!("irregular_stable_orbit_{a}"), k as f64);
+    }
+    extra.insert(
+        "irregular_with_stable_antisymmetric_orbit".into(),
+        serde_json::Value::Array(probes),
+    );
     let sum = dir.join("summary.json");
     let mut m = summary_of(&numbers);
     m.extend(extra);
@@ -326,6 +393,12 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let wall: BTreeMap<String, f64> = by_job
         .values()
         .map(|r| (format!("{}_{:e}", r.branch, r.gamma_kg_s), r.wall_s))
+        .chain(
+            chk.dense_wall_s
+                .iter()
+                .enumerate()
+                .map(|(k, w)| (format!("dense_check_{k}_s"), *w)),
+        )
         .chain(std::iter::once((
             "target_s".to_string(),
             start.elapsed().as_secs_f64(),

@@ -1,34 +1,56 @@
 //! The symmetric and the antisymmetric periodic orbit at every cell of one γ
-//! row, by natural continuation in Pe.
+//! row, by natural continuation in Pe with restarts.
 //!
 //! Per class the row's cells are visited in increasing Pe. A cell below the
 //! class's Hopf point (`solver::stability::critical_pe` at the cell's `N`)
-//! has no branch. The first cell above it is reached by pseudo-arclength
-//! continuation from the Hopf point ([`continue_branch`], stopped as soon as
-//! the branch passes the cell's Pe) and one Newton shooting at the cell's Pe
-//! from the last point. Every later cell is shot from its Pe-neighbours'
-//! orbits: the secant extrapolation of the last two converged orbits (state
-//! and period; consecutive orbits share their phase through the phase
-//! condition), and, if that fails, the last orbit itself. A cell whose Newton
-//! fails keeps the chain's last orbit as the guess of the next cell; after
-//! two failures in a row the chain stops (the branch is lost, e.g. at a fold
-//! or where the orbit changes too much per grid step) and the remaining cells
-//! are `no_convergence`. Where the resolution band changes (`N`), the last
-//! orbit is interpolated to the new nodes (barycentric, exact for the
-//! polynomial). The symmetric guess is symmetrised by [`solve`], and Newton
-//! keeps it symmetric (up to round-off).
+//! has no branch. Every other cell is solved by Newton–Picard
+//! ([`solve_leading`]: the orbit and the leading multipliers of each symmetry
+//! class by subspace iteration, on the reflected half-period map for the
+//! antisymmetric class) from the first of these guesses that converges:
+//!
+//! 1. `extrapolated`: the secant extrapolation (state and period) of the
+//!    chain's last two orbits at the same `N`; consecutive orbits share their
+//!    phase through the phase condition;
+//! 2. `neighbour`: the chain's last orbit at the same `N`;
+//!
+//!    (1 and 2 start the subspace iteration from the last orbit's subspace);
+//! 3. `regridded`: where the resolution band changes, the last orbit
+//!    interpolated to the new nodes (barycentric, exact for the polynomial);
+//! 4. `simulation`: a simulated approach to the orbit from the weakly
+//!    perturbed HSS (`solver::orbit::guess::from_simulation`, at most
+//!    `sim_t_max_s`), which finds the orbit if it attracts within its class
+//!    (the symmetric run is kept symmetric). Cheap (~0.5 s), so it is tried
+//!    first at the start of every chain (the first cell above the Hopf
+//!    point, the first cell of a new band whose regridded guess failed,
+//!    every cell after a failure). Where two orbits of a class coexist it
+//!    finds the attracting one;
+//! 5. `hopf_continuation`: pseudo-arclength continuation from the Hopf point
+//!    at the cell's `N` ([`continue_branch`], dense: ~30–60 s CPU, stopped as
+//!    soon as the branch passes the cell's Pe), then Newton–Picard at the
+//!    cell's Pe from the last point: the orbit born at the Hopf point, also
+//!    where it does not attract.
+//!
+//! A cell where all fail is `no_convergence`, its reason lists each guess's
+//! error (with Newton's last residual); the next cell tries its neighbours
+//! (the last orbit found) and then restarts from the Hopf point.
+//!
+//! **Stability.** The leading Ritz multiplier of each class carries an error
+//! estimate `ρ` (`solver::orbit::leading`); the verdict is the leading one's
+//! (`|μ| ± ρ` inside or outside the unit circle). Where that is undecided
+//! (`| |μ| - 1 | <= ρ`) the dense Floquet spectrum of the same orbit decides
+//! (`solver::orbit::solve` from the converged state: one Newton step and all
+//! `2N` multipliers); `method` says which.
 //!
 //! Every orbit is of the discrete map at the cell's step (`ars443`, `n =
 //! ceil(T/dt)` steps, even), so it is the orbit the Fig. 3 run at that
-//! resolution would approach. Its stability is the dense Floquet spectrum
-//! (`Orbit::floquet`, all `2N` multipliers of the monodromy Newton computes
-//! anyway; the leading one per class is kept).
+//! resolution would approach.
 
 use serde::{Deserialize, Serialize};
 use solver::orbit::continuation::{continue_branch, ContinuationOptions};
+use solver::orbit::leading::{LeadingOptions, Subspace};
 use solver::orbit::period_map::FlowMap;
 use solver::orbit::shooting::ShootingOptions;
-use solver::orbit::{solve, Branch, Orbit};
+use solver::orbit::{guess, solve, solve_leading, Branch, LeadingOrbit};
 use solver::scheme::tableau::ars443;
 use solver::stability::{critical_pe, Symmetry};
 use solver::{Model, Params};
@@ -41,7 +63,7 @@ pub enum Status {
     NotComputed,
     /// Below the class's Hopf point (or no Hopf point in `[0, 40]`).
     NoBranch,
-    /// Newton did not converge (or the chain had stopped before).
+    /// Newton did not converge from any guess.
     NoConvergence,
     /// Found, some non-trivial `|μ| >= 1`.
     Unstable,
@@ -69,14 +91,21 @@ pub struct ClassOrbit {
     pub status: Status,
     /// Why not found (empty when found).
     pub reason: String,
-    /// How the guess was made: `hopf_continuation`, `extrapolated`, `neighbour`.
+    /// The guess Newton converged from: `extrapolated`, `neighbour`,
+    /// `regridded`, `hopf_continuation`, `simulation`.
     pub seed: String,
+    /// What decided the stability: `leading` (Ritz values with their
+    /// estimates) or `dense` (the full spectrum, where the leading one was
+    /// undecided).
+    pub method: String,
     /// Period (s).
     pub period_s: Option<f64>,
     /// Leading non-trivial `|μ|` of symmetric perturbations.
     pub mu_sym: Option<f64>,
     /// Leading non-trivial `|μ|` of antisymmetric perturbations.
     pub mu_anti: Option<f64>,
+    /// Largest error estimate of the two leading `|μ|` (0 for `dense`).
+    pub mu_error: Option<f64>,
     /// `ln|μ_sym| / T` (1/s).
     pub exponent_sym_1_s: Option<f64>,
     /// `ln|μ_anti| / T` (1/s).
@@ -87,10 +116,16 @@ pub struct ClassOrbit {
     pub position_amplitude_um: Option<f64>,
     /// Half peak-to-peak of `c(0, t)`.
     pub c_amplitude: Option<f64>,
-    /// Newton residual `|Q_Wᵀ(Φ_T(x_0) - x_0)| / |y|`.
+    /// Newton residual `|Q_Wᵀ(P(x_0) - x_0)| / |y|`.
     pub residual: Option<f64>,
-    /// Tangent-block period maps of the final Newton.
-    pub tangent_maps: Option<usize>,
+    /// Map passes (with `k` tangent columns) of the final Newton–Picard.
+    pub passes: Option<usize>,
+    /// Steps per period of the orbit's map (not in the Parquet file).
+    #[serde(default)]
+    pub steps: Option<usize>,
+    /// The state `[u (µm); c]` on the orbit (for seeded runs; not in the Parquet file).
+    #[serde(default)]
+    pub x0: Option<Vec<f64>>,
 }
 
 impl ClassOrbit {
@@ -99,16 +134,20 @@ impl ClassOrbit {
             status,
             reason,
             seed: String::new(),
+            method: String::new(),
             period_s: None,
             mu_sym: None,
             mu_anti: None,
+            mu_error: None,
             exponent_sym_1_s: None,
             exponent_anti_1_s: None,
             mean_speed_um_s: None,
             position_amplitude_um: None,
             c_amplitude: None,
             residual: None,
-            tangent_maps: None,
+            passes: None,
+            steps: None,
+            x0: None,
         }
     }
 
@@ -137,8 +176,35 @@ pub struct RowCell {
 pub struct Newton {
     /// Converged when the relative residual is at most this.
     pub tol: f64,
-    /// Most Newton iterations per shot.
+    /// Most Newton iterations per shot (Newton–Picard: plus `max_passes`).
     pub max_iterations: usize,
+    /// Tangent columns per symmetry class of the subspace iteration.
+    pub per_class: usize,
+    /// Most extra passes for the leading multipliers to converge.
+    pub max_passes: usize,
+    /// Error estimate `ρ` the leading multiplier of each class must meet.
+    pub mu_tol: f64,
+    /// Longest simulated approach of the `simulation` guess (s).
+    pub sim_t_max_s: f64,
+}
+
+impl Newton {
+    /// Shooting options at target step `dt_s`.
+    pub fn shooting(&self, dt_s: f64) -> ShootingOptions {
+        ShootingOptions {
+            dt_s,
+            tol: self.tol,
+            max_iterations: self.max_iterations,
+        }
+    }
+
+    fn leading(&self) -> LeadingOptions {
+        LeadingOptions {
+            per_class: self.per_class,
+            max_passes: self.max_passes,
+            tol: self.mu_tol,
+        }
+    }
 }
 
 fn params(gamma: f64, pe: f64, n: usize) -> Params {
@@ -150,58 +216,118 @@ fn params(gamma: f64, pe: f64, n: usize) -> Params {
     }
 }
 
-fn shooting(dt_s: f64, nw: &Newton) -> ShootingOptions {
-    ShootingOptions {
-        dt_s,
-        tol: nw.tol,
-        max_iterations: nw.max_iterations,
-    }
-}
-
 /// The last converged orbits of a chain.
 struct Prev {
     pe: f64,
     n: usize,
     x0: Vec<f64>,
     period_s: f64,
+    subspace: Subspace,
 }
 
-/// Mean `|∂t X(0, t)|` over one period: the total variation of `u(0, t_k)`
-/// over the orbit's steps, divided by `T` (µm/s).
-fn mean_speed(model: &Model, o: &Orbit) -> Result<f64, solver::Error> {
-    let mut map = FlowMap::new(model, ars443())?;
-    let mut x = o.x0.clone();
-    let mut last = x[0];
-    let mut tv = 0.0;
-    map.advance(&mut x, o.dt_s, o.steps, None, |_, s| {
+/// One period from `x0`: mean `|∂t X(0, t)|` (total variation of `u(0, t_k)`
+/// over `T`, µm/s), half peak-to-peak of `u(0)` (µm) and of `c(0)`.
+fn trace(model: &Model, x0: &[f64], dt_s: f64, steps: usize) -> Option<(f64, f64, f64)> {
+    let n = model.n();
+    let mut map = FlowMap::new(model, ars443()).ok()?;
+    let mut x = x0.to_vec();
+    let (mut last, mut tv) = (x[0], 0.0);
+    let (mut u_lo, mut u_hi) = (x[0], x[0]);
+    let (mut c_lo, mut c_hi) = (x[n], x[n]);
+    map.advance(&mut x, dt_s, steps, None, |_, s| {
         tv += (s[0] - last).abs();
         last = s[0];
-    })?;
-    Ok(tv / o.period_s)
+        u_lo = u_lo.min(s[0]);
+        u_hi = u_hi.max(s[0]);
+        c_lo = c_lo.min(s[n]);
+        c_hi = c_hi.max(s[n]);
+    })
+    .ok()?;
+    Some((
+        tv / (dt_s * steps as f64),
+        0.5 * (u_hi - u_lo),
+        0.5 * (c_hi - c_lo),
+    ))
 }
 
-fn found(model: &Model, o: &Orbit, seed: &str) -> ClassOrbit {
-    let lead = |c| o.floquet.leading(c);
-    let (ms, ma) = (lead(Symmetry::Symmetric), lead(Symmetry::Antisymmetric));
-    ClassOrbit {
-        status: if o.floquet.stable() {
-            Status::Stable
-        } else {
-            Status::Unstable
-        },
+/// A target step that gives exactly `steps` steps for the period `period_s`
+/// (`ceil(T / dt)` rounded up to even, [`ShootingOptions::dt_s`]): the dense
+/// spectrum is then of the same discrete map as the leading one.
+pub fn same_map_dt(period_s: f64, steps: usize) -> f64 {
+    period_s / steps as f64 * (1.0 + 1e-12)
+}
+
+/// The class's row entry for a converged Newton–Picard orbit; the dense
+/// spectrum decides where the leading verdict is undecided.
+fn found(model: &Model, lo: &LeadingOrbit, seed: &str, nw: &Newton) -> ClassOrbit {
+    let (ms, ma) = (
+        lo.lead(Symmetry::Symmetric),
+        lo.lead(Symmetry::Antisymmetric),
+    );
+    let exp = |r: Option<&solver::orbit::leading::Ritz>| r.map(|r| r.multiplier.exponent_1_s);
+    let mut out = ClassOrbit {
+        status: Status::NoConvergence,
         reason: String::new(),
         seed: seed.into(),
-        period_s: Some(o.period_s),
-        mu_sym: ms.map(|m| m.modulus),
-        mu_anti: ma.map(|m| m.modulus),
-        exponent_sym_1_s: ms.map(|m| m.exponent_1_s),
-        exponent_anti_1_s: ma.map(|m| m.exponent_1_s),
-        mean_speed_um_s: mean_speed(model, o).ok(),
-        position_amplitude_um: Some(o.position_amplitude_um),
-        c_amplitude: Some(o.c_amplitude),
-        residual: Some(o.residual),
-        tangent_maps: Some(o.tangent_maps),
+        method: "leading".into(),
+        period_s: Some(lo.period_s),
+        mu_sym: ms.map(|r| r.multiplier.modulus),
+        mu_anti: ma.map(|r| r.multiplier.modulus),
+        mu_error: Some(
+            ms.iter()
+                .chain(ma.iter())
+                .map(|r| r.error)
+                .fold(0.0, f64::max),
+        ),
+        exponent_sym_1_s: exp(ms),
+        exponent_anti_1_s: exp(ma),
+        mean_speed_um_s: None,
+        position_amplitude_um: None,
+        c_amplitude: None,
+        residual: Some(lo.residual),
+        passes: Some(lo.passes),
+        steps: Some(lo.steps),
+        x0: Some(lo.x0.clone()),
+    };
+    out.status = match lo.leading.stable() {
+        Some(true) => Status::Stable,
+        Some(false) => Status::Unstable,
+        None => match solve(
+            model,
+            lo.branch,
+            &lo.x0,
+            lo.period_s,
+            &nw.shooting(same_map_dt(lo.period_s, lo.steps)),
+        ) {
+            Ok(d) => {
+                let (s, a) = (
+                    d.floquet.leading(Symmetry::Symmetric),
+                    d.floquet.leading(Symmetry::Antisymmetric),
+                );
+                out.method = "dense".into();
+                out.mu_sym = s.map(|m| m.modulus);
+                out.mu_anti = a.map(|m| m.modulus);
+                out.exponent_sym_1_s = s.map(|m| m.exponent_1_s);
+                out.exponent_anti_1_s = a.map(|m| m.exponent_1_s);
+                out.mu_error = Some(0.0);
+                if d.floquet.stable() {
+                    Status::Stable
+                } else {
+                    Status::Unstable
+                }
+            }
+            Err(e) => {
+                out.reason = format!("leading verdict undecided and the dense check failed: {e}");
+                Status::NoConvergence
+            }
+        },
+    };
+    if let Some((v, a, c)) = trace(model, &lo.x0, lo.dt_s, lo.steps) {
+        out.mean_speed_um_s = Some(v);
+        out.position_amplitude_um = Some(a);
+        out.c_amplitude = Some(c);
     }
+    out
 }
 
 /// `x` on `from`'s nodes, interpolated to `to`'s nodes (`[u; c]` each).
@@ -213,21 +339,28 @@ fn regrid(from: &Model, to: &Model, x: &[f64]) -> Vec<f64> {
     out
 }
 
-/// A Newton guess: state, period (s), how it was made.
-type Guess = (Vec<f64>, f64, &'static str);
+/// A Newton guess: state, period (s), subspace start, how it was made.
+type Guess = (Vec<f64>, f64, Option<Subspace>, &'static str);
 
-/// The orbit guesses for `cell` from the chain, best first.
-fn guesses(
+/// The guesses for `cell` from the chain, best first.
+fn chain_guesses(
     gamma: f64,
     cell: &RowCell,
     model: &Model,
     prev: &[Prev],
 ) -> Result<Vec<Guess>, solver::Error> {
-    let last = prev.last().expect("called with a chain");
+    let Some(last) = prev.last() else {
+        return Ok(Vec::new());
+    };
     let mut out = Vec::new();
     if last.n != cell.n {
         let from = Model::new(params(gamma, last.pe, last.n))?;
-        out.push((regrid(&from, model, &last.x0), last.period_s, "neighbour"));
+        out.push((
+            regrid(&from, model, &last.x0),
+            last.period_s,
+            None,
+            "regridded",
+        ));
         return Ok(out);
     }
     if let Some(p2) = prev.iter().rev().nth(1).filter(|p| p.n == cell.n) {
@@ -239,27 +372,40 @@ fn guesses(
             .map(|(a, b)| a + r * (a - b))
             .collect();
         let t = last.period_s + r * (last.period_s - p2.period_s);
-        out.push((x, t, "extrapolated"));
+        out.push((x, t, Some(last.subspace.clone()), "extrapolated"));
     }
-    out.push((last.x0.clone(), last.period_s, "neighbour"));
+    out.push((
+        last.x0.clone(),
+        last.period_s,
+        Some(last.subspace.clone()),
+        "neighbour",
+    ));
     Ok(out)
 }
 
-/// The first orbit of a chain: continuation from the Hopf point past `pe`,
-/// then a shot at `pe` from the last continuation point.
+/// The chain start: continuation from the Hopf point at the cell's `N`
+/// past `pe`, then Newton–Picard at `pe` from the last continuation point.
 fn from_hopf(
     gamma: f64,
     branch: Branch,
     cell: &RowCell,
     model: &Model,
     nw: &Newton,
-) -> Result<Orbit, solver::Error> {
+) -> Result<LeadingOrbit, solver::Error> {
     let opts = ContinuationOptions {
-        shooting: shooting(cell.dt_s, nw),
+        // 20 corrector iterations as the `bifurcation` target (the chord
+        // corrector converges linearly; with 12 the steps stay small and
+        // 100 points do not reach Pe 6 from the Hopf point 5.705).
+        shooting: ShootingOptions {
+            max_iterations: nw.max_iterations.max(20),
+            ..nw.shooting(cell.dt_s)
+        },
+        // As the `bifurcation` target: the arclength is dominated by the
+        // orbit's coordinates (µm, |y| up to ~40), so steps up to 12.
         ds0: 0.02,
-        ds_max: 1.0,
+        ds_max: 12.0,
         ds_min: 1e-3,
-        max_points: 60,
+        max_points: 100,
         growth: 2.0,
     };
     let run = continue_branch(&params(gamma, cell.pe, cell.n), branch, 0.0, cell.pe, &opts)?;
@@ -273,21 +419,104 @@ fn from_hopf(
                 cell.pe, run.stop
             ))
         })?;
-    solve(
+    solve_leading(
         model,
         branch,
         &last.orbit.x0,
         last.orbit.period_s,
-        &shooting(cell.dt_s, nw),
+        &nw.shooting(cell.dt_s),
+        &nw.leading(),
+        None,
     )
+}
+
+/// The cheap chain start: a simulated approach to the orbit at half the
+/// cell's step (the simulated period is certified from step-interpolated
+/// crossing times; at dt 0.1 s their jitter on the 27-s symmetric period
+/// exceeds `from_simulation`'s 1e-5 test for 20 000 s at Pe 6, γ 1e-5, at
+/// 0.05 s it passes after 830 s), then Newton–Picard at the cell's step.
+fn from_simulation(
+    branch: Branch,
+    cell: &RowCell,
+    model: &Model,
+    nw: &Newton,
+) -> Result<LeadingOrbit, solver::Error> {
+    let g = guess::from_simulation(model, branch, 0.5 * cell.dt_s, nw.sim_t_max_s)?;
+    solve_leading(
+        model,
+        branch,
+        &g.x,
+        g.period_s,
+        &nw.shooting(cell.dt_s),
+        &nw.leading(),
+        None,
+    )
+}
+
+/// The class's Hopf point at `n` nodes (memoised per `n`), `None` if none in `[0, 40]`.
+fn hopf_point(
+    memo: &mut Vec<(usize, Option<f64>)>,
+    gamma: f64,
+    branch: Branch,
+    cell: &RowCell,
+) -> Option<f64> {
+    if let Some(h) = memo.iter().find(|h| h.0 == cell.n) {
+        return h.1;
+    }
+    let h = critical_pe(
+        &params(gamma, cell.pe, cell.n),
+        branch.class(),
+        0.0,
+        40.0,
+        0.5,
+        1e-9,
+    )
+    .ok()
+    .and_then(|c| c.pe_cr);
+    memo.push((cell.n, h));
+    h
+}
+
+/// Solve one cell from the guesses in order (module docs); the orbit and
+/// its seed, or every guess's error.
+fn solve_cell(
+    gamma: f64,
+    branch: Branch,
+    cell: &RowCell,
+    model: &Model,
+    chain: &[Prev],
+    nw: &Newton,
+) -> Result<(LeadingOrbit, &'static str), String> {
+    let mut errors = Vec::new();
+    let sh = nw.shooting(cell.dt_s);
+    match chain_guesses(gamma, cell, model, chain) {
+        Ok(gs) => {
+            for (x, t, start, how) in gs {
+                match solve_leading(model, branch, &x, t, &sh, &nw.leading(), start) {
+                    Ok(o) => return Ok((o, how)),
+                    Err(e) => errors.push(format!("{how}: {e}")),
+                }
+            }
+        }
+        Err(e) => errors.push(format!("chain: {e}")),
+    }
+    match from_simulation(branch, cell, model, nw) {
+        Ok(o) => return Ok((o, "simulation")),
+        Err(e) => errors.push(format!("simulation: {e}")),
+    }
+    match from_hopf(gamma, branch, cell, model, nw) {
+        Ok(o) => Ok((o, "hopf_continuation")),
+        Err(e) => {
+            errors.push(format!("hopf_continuation: {e}"));
+            Err(errors.join("; "))
+        }
+    }
 }
 
 /// The orbits of `branch` at every cell of one γ row (`cells` sorted by Pe).
 pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> Vec<ClassOrbit> {
     let mut out = Vec::with_capacity(cells.len());
     let mut chain: Vec<Prev> = Vec::new();
-    let mut started = false;
-    let mut fails = 0usize;
     let mut hopf: Vec<(usize, Option<f64>)> = Vec::new();
     for cell in cells {
         if !cell.unstable {
@@ -297,24 +526,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
             ));
             continue;
         }
-        let pe_h = match hopf.iter().find(|h| h.0 == cell.n) {
-            Some(h) => h.1,
-            None => {
-                let h = critical_pe(
-                    &params(gamma, cell.pe, cell.n),
-                    branch.class(),
-                    0.0,
-                    40.0,
-                    0.5,
-                    1e-9,
-                )
-                .ok()
-                .and_then(|c| c.pe_cr);
-                hopf.push((cell.n, h));
-                h
-            }
-        };
-        match pe_h {
+        match hopf_point(&mut hopf, gamma, branch, cell) {
             None => {
                 out.push(ClassOrbit::missing(
                     Status::NoBranch,
@@ -331,13 +543,6 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
             }
             _ => {}
         }
-        if started && (chain.is_empty() || fails >= 2) {
-            out.push(ClassOrbit::missing(
-                Status::NoConvergence,
-                "continuation along the row stopped at a lower Pe".into(),
-            ));
-            continue;
-        }
         let model = match Model::new(params(gamma, cell.pe, cell.n)) {
             Ok(m) => m,
             Err(e) => {
@@ -345,46 +550,24 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                 continue;
             }
         };
-        let result = if chain.is_empty() {
-            started = true;
-            from_hopf(gamma, branch, cell, &model, nw).map(|o| (o, "hopf_continuation"))
-        } else {
-            let mut last_err = solver::Error::Invalid("no guess".into());
-            let mut got = None;
-            match guesses(gamma, cell, &model, &chain) {
-                Ok(gs) => {
-                    for (x, t, how) in gs {
-                        match solve(&model, branch, &x, t, &shooting(cell.dt_s, nw)) {
-                            Ok(o) => {
-                                got = Some((o, how));
-                                break;
-                            }
-                            Err(e) => last_err = e,
-                        }
-                    }
-                }
-                Err(e) => last_err = e,
-            }
-            got.ok_or(last_err)
-        };
-        match result {
+        match solve_cell(gamma, branch, cell, &model, &chain, nw) {
             Ok((o, how)) => {
-                fails = 0;
-                out.push(found(&model, &o, how));
+                out.push(found(&model, &o, how, nw));
+                if chain.last().is_some_and(|p| p.n != cell.n) {
+                    chain.clear();
+                }
                 chain.push(Prev {
                     pe: cell.pe,
                     n: cell.n,
                     x0: o.x0,
                     period_s: o.period_s,
+                    subspace: o.subspace,
                 });
                 if chain.len() > 2 {
                     chain.remove(0);
                 }
             }
-            Err(e) => {
-                fails += 1;
-                out.push(ClassOrbit::missing(Status::NoConvergence, e.to_string()));
-            }
+            Err(reason) => out.push(ClassOrbit::missing(Status::NoConvergence, reason)),
         }
     }
     out

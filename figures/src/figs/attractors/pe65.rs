@@ -6,18 +6,14 @@
 //! predicted for a seed `A_seed` of the antisymmetric component on the
 //! symmetric orbit, `t_esc = ln(A_sat / A_seed) / λ` (`λ > 0`), with
 //! `A_sat` the antisymmetric orbit's half-amplitude of `c(0, t)` (1 if that
-//! orbit was not found); and when the cell's Fig. 3 run actually switched:
-//! the first time the half-amplitude of `X(0, t)` over a sliding window of
-//! `max(2 T_as, 100 s)` passes the midpoint between the symmetric orbit's and
-//! the run's last 1000 s (no switch if the last 1000 s are below twice the
-//! symmetric orbit's amplitude or below the rest floor `floor_amplitude_um`). The prediction ignores the approach to the
+//! orbit was not found); and when the cell's Fig. 3 run actually switched
+//! (the one switch time, [`super::window::switch_time`], computed for every
+//! simulated cell in `attractors.rs`). The prediction ignores the approach to the
 //! symmetric orbit from the HSS (during which the antisymmetric component
 //! grows at the HSS rate) and the projection of the seed on the Floquet
 //! mode: it is an order-of-magnitude estimate (one e-fold is `1/λ`).
 
 use super::table::Row;
-use super::window::{crossing_time, half_range};
-use crate::figs::fig3::CellRun;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -52,43 +48,8 @@ pub fn gamma_tag(g: f64) -> String {
     }
 }
 
-/// When the run switched from the symmetric oscillation (s), if it did.
-pub fn switch_time(
-    run: &CellRun,
-    sym_amplitude_um: f64,
-    anti_period_s: Option<f64>,
-    floor_um: f64,
-) -> Option<f64> {
-    let t_end = *run.t_s.last()?;
-    let last: Vec<f64> = run
-        .t_s
-        .iter()
-        .zip(&run.position_um)
-        .filter(|(t, _)| **t >= t_end - 1000.0)
-        .map(|(_, x)| *x)
-        .collect();
-    let fin = half_range(&last);
-    if fin.is_nan() || fin <= (2.0 * sym_amplitude_um).max(floor_um) {
-        return None;
-    }
-    let len = (2.0 * anti_period_s.unwrap_or(50.0)).max(100.0);
-    crossing_time(
-        &run.t_s,
-        &run.position_um,
-        run.t_s[0],
-        len,
-        0.5 * (sym_amplitude_um + fin),
-        true,
-    )
-}
-
-/// Answer `q` from the rows and the cells' series (keyed by the bits of `(γ, Pe)`).
-pub fn answer(
-    q: &Question,
-    rows: &[Row],
-    series: &BTreeMap<(u64, u64), CellRun>,
-    floor_um: f64,
-) -> Answer {
+/// Answer `q` from the rows (their switch times included).
+pub fn answer(q: &Question, rows: &[Row]) -> Answer {
     let mut numbers = BTreeMap::new();
     let mut table = Vec::new();
     for r in rows
@@ -104,10 +65,7 @@ pub fn answer(
             .iter()
             .map(|&s| (s, lam.filter(|l| *l > 0.0).map(|l| (a_sat / s).ln() / l)))
             .collect();
-        let switched = series
-            .get(&(g.to_bits(), r.cell.pe.to_bits()))
-            .zip(r.sym.position_amplitude_um)
-            .and_then(|(run, a)| switch_time(run, a, r.anti.period_s, floor_um));
+        let switched = r.window.as_ref().and_then(|w| w.switch_time_s);
         if let Some(l) = lam {
             numbers.insert(format!("{tag}_exponent_anti_1_s"), l);
         }

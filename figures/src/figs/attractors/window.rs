@@ -34,9 +34,18 @@
 //! Fig. 3's rest amplitude 1e-3 µm and 1e-3 µm/s) is never a switch: a
 //! resting cell's round-off (~1e-13) would otherwise pass `kσ + b = 0`.
 //!
-//! The switch time is where the half-amplitude over a sliding window of
-//! length `max(2T, 100 s)` (moved in steps of the samples) first passes the
-//! midpoint between the first and the last sub-window's value.
+//! **The switch time** ([`switch_time`], the one definition used by the
+//! window test and by the Pe 6.5 answer, [`super::pe65`]): the run leaves a
+//! level `a_before` (the symmetric orbit's half-amplitude of `X(0, t)` where
+//! that orbit was found, else the first sub-window's) for `a_after` (the
+//! half-amplitude over the run's last sub-window, `[t_end - W, t_end]`). A
+//! switch needs a change by a factor ≥ 2 and by more than the rest floor.
+//! Its time is the centre of the first sliding window of length
+//! `L = max(2 T, 100 s)` (moved by one sample; `T` the antisymmetric orbit's
+//! period where found, else the last sub-window's period estimate) whose
+//! half-range passes the midpoint `(a_before + a_after) / 2`: searched from
+//! the run's start for a rise; for a fall, after the run first stood above
+//! the midpoint.
 
 use serde::{Deserialize, Serialize};
 
@@ -73,7 +82,8 @@ pub struct Stationarity {
     pub period_estimate_s: f64,
     /// First and last sub-window differ beyond `kσ + b`.
     pub switching: bool,
-    /// Where the sliding half-amplitude passes the midpoint (s; switching cells).
+    /// The switch time ([`switch_time`], s), filled by the caller (it needs
+    /// the orbits); `None` where the run did not switch.
     pub switch_time_s: Option<f64>,
 }
 
@@ -203,19 +213,6 @@ pub fn stationarity(
     let ds = (spd[m - 1] - spd[0]).abs();
     let switching = (da > test.sigmas * sa + ba && da > test.floor_amplitude_um)
         || (ds > test.sigmas * ss + bs && ds > test.floor_speed_um_s);
-    let switch_time_s = switching
-        .then(|| {
-            let level = 0.5 * (amp[0] + amp[m - 1]);
-            crossing_time(
-                tw,
-                xw,
-                t_a,
-                (2.0 * period).max(100.0),
-                level,
-                amp[m - 1] > amp[0],
-            )
-        })
-        .flatten();
     Some(Stationarity {
         amplitude_um: amp,
         speed_um_s: spd,
@@ -225,6 +222,46 @@ pub fn stationarity(
         bound_speed_um_s: bs,
         period_estimate_s: period,
         switching,
-        switch_time_s,
+        switch_time_s: None,
     })
+}
+
+/// The one switch time of a run (module docs): samples `t` (s), `x` =
+/// `X(0, t)` (µm), the level left `a_before_um`, the last sub-window's
+/// length `tail_s`, the period `period_s` (s) setting the sliding window
+/// `max(2 T, 100 s)`, and the rest floor `floor_um`. `None` when the
+/// last sub-window's half-amplitude is within a factor 2 of `a_before_um`
+/// (or within the floor of it), or the midpoint is never passed.
+pub fn switch_time(
+    t: &[f64],
+    x: &[f64],
+    a_before_um: f64,
+    tail_s: f64,
+    period_s: f64,
+    floor_um: f64,
+) -> Option<f64> {
+    let t_end = *t.last()?;
+    let tail: Vec<f64> = t
+        .iter()
+        .zip(x)
+        .filter(|(s, _)| **s >= t_end - tail_s)
+        .map(|(_, v)| *v)
+        .collect();
+    let a_after = half_range(&tail);
+    if !(a_after.is_finite() && a_before_um.is_finite())
+        || (a_after - a_before_um).abs() <= floor_um
+    {
+        return None;
+    }
+    let rising = a_after >= 2.0 * a_before_um;
+    if !rising && a_after > 0.5 * a_before_um {
+        return None;
+    }
+    let len = (2.0 * period_s).max(100.0);
+    let level = 0.5 * (a_before_um + a_after);
+    if rising {
+        return crossing_time(t, x, t[0], len, level, true);
+    }
+    let above = crossing_time(t, x, t[0], len, level, true)?;
+    crossing_time(t, x, above, len, level, false)
 }
