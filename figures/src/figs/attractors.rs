@@ -29,6 +29,7 @@
 
 pub mod check;
 pub mod draw;
+pub mod job;
 pub mod orbits;
 pub mod pe65;
 pub mod persist;
@@ -38,12 +39,12 @@ pub mod window;
 
 use super::common::*;
 use super::fig3;
-use orbits::{row_class, ClassOrbit, Newton, RowCell};
+use job::{row_job, RowRun};
+use orbits::{Newton, RowCell};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use solver::orbit::Branch;
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::time::Instant;
 use table::Row;
 use verdict::{verdict, Verdict};
@@ -115,69 +116,6 @@ impl Config {
             .map_err(|e| FigError::Other(format!("cannot read {}: {e}", p.display())))?;
         Self::from_toml(&text)
     }
-}
-
-/// One cached `(γ, class)` job.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct RowRun {
-    /// Friction (kg/s).
-    pub gamma_kg_s: f64,
-    /// `symmetric` / `antisymmetric`.
-    pub branch: String,
-    /// Per cell of the row, in Pe order.
-    pub orbits: Vec<ClassOrbit>,
-    /// Wall time of the computation (s; not in the Parquet file).
-    pub wall_s: f64,
-}
-
-/// Cache key of one job: it hashes the sources of this file and of
-/// [`orbits`] (what a job computes) beside the solver's revision hash, so it
-/// follows the code by itself; no version number to bump.
-pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> String {
-    let mut parts = format!("gamma {gamma:e} branch {}\n{nw:?}\n", branch.name());
-    for c in cells {
-        parts.push_str(&format!("{:e} {} {:e} {}\n", c.pe, c.n, c.dt_s, c.unstable));
-    }
-    fig3::solver_keyed_hash(
-        "porodrop attractors row v1",
-        &[
-            parts.as_bytes(),
-            include_str!("attractors/orbits.rs").as_bytes(),
-            include_str!("attractors.rs").as_bytes(),
-        ],
-    )
-}
-
-/// Run (or read from `cache`) one job.
-pub fn row_job(
-    cache: &Path,
-    gamma: f64,
-    branch: Branch,
-    cells: &[RowCell],
-    nw: &Newton,
-    force: bool,
-) -> Result<(RowRun, String, bool), FigError> {
-    let key = job_key(gamma, branch, cells, nw);
-    let path = cache.join(format!("{key}.json"));
-    if !force {
-        if let Some(r) = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|t| serde_json::from_str::<RowRun>(&t).ok())
-        {
-            return Ok((r, key, true));
-        }
-    }
-    let t0 = Instant::now();
-    let orbits = row_class(gamma, branch, cells, nw);
-    let run = RowRun {
-        gamma_kg_s: gamma,
-        branch: branch.name().into(),
-        orbits,
-        wall_s: t0.elapsed().as_secs_f64(),
-    };
-    let text = serde_json::to_string(&run).map_err(|e| FigError::Other(e.to_string()))?;
-    crate::io::write_atomic(&path, text.as_bytes())?;
-    Ok((run, key, false))
 }
 
 /// The Fig. 3 rows (`phase_diagram.parquet`), building Fig. 3 first (a
@@ -381,6 +319,10 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         let k = probes.iter().filter(|p| p["answer"] == a).count();
         numbers.insert(format!("irregular_stable_orbit_{a}"), k as f64);
     }
+    extra.insert(
+        "irregular_with_stable_antisymmetric_orbit_answer".into(),
+        serde_json::Value::String(persist::summary_text(&probes)),
+    );
     extra.insert(
         "irregular_with_stable_antisymmetric_orbit".into(),
         serde_json::Value::Array(probes),

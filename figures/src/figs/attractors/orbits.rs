@@ -32,7 +32,9 @@
 //!
 //! A cell where all fail is `no_convergence`, its reason lists each guess's
 //! error (with Newton's last residual); the next cell tries its neighbours
-//! (the last orbit found) and then restarts from the Hopf point.
+//! (the last orbit found) and then restarts. The restarts are budgeted per
+//! band and class along a row: at most 3 simulated approaches and one Hopf
+//! continuation (a reason says when a start was not tried for that cause).
 //!
 //! **Stability.** The leading Ritz multiplier of each class carries an error
 //! estimate `ρ` (`solver::orbit::leading`); the verdict is the leading one's
@@ -477,6 +479,25 @@ fn hopf_point(
     h
 }
 
+/// Most simulated approaches per band and class along a row (each ~1–4 s).
+const MAX_SIMULATIONS: usize = 3;
+
+/// The chain starts used along a row: `(N, is_hopf)` per attempt. The
+/// Hopf continuation (dense, 30 s to minutes) is tried at most once per band.
+#[derive(Default)]
+struct Budget {
+    used: Vec<(usize, bool)>,
+}
+
+impl Budget {
+    fn simulations(&self, n: usize) -> usize {
+        self.used.iter().filter(|u| u.0 == n && !u.1).count()
+    }
+    fn hopf_tried(&self, n: usize) -> bool {
+        self.used.iter().any(|u| u.0 == n && u.1)
+    }
+}
+
 /// Solve one cell from the guesses in order (module docs); the orbit and
 /// its seed, or every guess's error.
 fn solve_cell(
@@ -486,6 +507,7 @@ fn solve_cell(
     model: &Model,
     chain: &[Prev],
     nw: &Newton,
+    budget: &mut Budget,
 ) -> Result<(LeadingOrbit, &'static str), String> {
     let mut errors = Vec::new();
     let sh = nw.shooting(cell.dt_s);
@@ -500,10 +522,26 @@ fn solve_cell(
         }
         Err(e) => errors.push(format!("chain: {e}")),
     }
-    match from_simulation(branch, cell, model, nw) {
-        Ok(o) => return Ok((o, "simulation")),
-        Err(e) => errors.push(format!("simulation: {e}")),
+    if budget.simulations(cell.n) < MAX_SIMULATIONS {
+        budget.used.push((cell.n, false));
+        match from_simulation(branch, cell, model, nw) {
+            Ok(o) => return Ok((o, "simulation")),
+            Err(e) => errors.push(format!("simulation: {e}")),
+        }
+    } else {
+        errors.push(format!(
+            "simulation: not tried ({MAX_SIMULATIONS} already tried at N {})",
+            cell.n
+        ));
     }
+    if budget.hopf_tried(cell.n) {
+        errors.push(format!(
+            "hopf_continuation: not tried (tried once at N {})",
+            cell.n
+        ));
+        return Err(errors.join("; "));
+    }
+    budget.used.push((cell.n, true));
     match from_hopf(gamma, branch, cell, model, nw) {
         Ok(o) => Ok((o, "hopf_continuation")),
         Err(e) => {
@@ -518,6 +556,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
     let mut out = Vec::with_capacity(cells.len());
     let mut chain: Vec<Prev> = Vec::new();
     let mut hopf: Vec<(usize, Option<f64>)> = Vec::new();
+    let mut budget = Budget::default();
     for cell in cells {
         if !cell.unstable {
             out.push(ClassOrbit::missing(
@@ -550,7 +589,22 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                 continue;
             }
         };
-        match solve_cell(gamma, branch, cell, &model, &chain, nw) {
+        let t0 = std::time::Instant::now();
+        let got = solve_cell(gamma, branch, cell, &model, &chain, nw, &mut budget);
+        if std::env::var_os("PORODROP_ATTRACTORS_DEBUG").is_some() {
+            eprintln!(
+                "attractors: γ {gamma:e} {} Pe {} N {}: {} ({:.1} s)",
+                branch.name(),
+                cell.pe,
+                cell.n,
+                match &got {
+                    Ok((_, how)) => how.to_string(),
+                    Err(e) => e.clone(),
+                },
+                t0.elapsed().as_secs_f64()
+            );
+        }
+        match got {
             Ok((o, how)) => {
                 out.push(found(&model, &o, how, nw));
                 if chain.last().is_some_and(|p| p.n != cell.n) {

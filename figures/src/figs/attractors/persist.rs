@@ -175,3 +175,47 @@ pub fn probe(row: &Row, run: Option<&CellRun>, p: &Probe) -> Option<Value> {
         "answer": verdict,
     }))
 }
+
+/// One sentence over the probes (the summary's answer text).
+pub fn summary_text(probes: &[Value]) -> String {
+    if probes.is_empty() {
+        return "No Fig. 3 cell classed irregular has a stable antisymmetric orbit.".into();
+    }
+    let count = |a: &str| probes.iter().filter(|p| p["answer"] == a).count();
+    let range = |k: &str| {
+        let v: Vec<f64> = probes.iter().filter_map(|p| p[k].as_f64()).collect();
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let cells: Vec<String> = probes
+        .iter()
+        .map(|p| {
+            format!(
+                "γ {:e} Pe {}: {}",
+                p["gamma_kg_s"].as_f64().unwrap_or(f64::NAN),
+                p["pe"].as_f64().unwrap_or(f64::NAN),
+                p["answer"].as_str().unwrap_or("")
+            )
+        })
+        .collect();
+    let (t0, t1) = range("approach_efold_s");
+    let (d0, d1) = range("seeded_run_last_relative_deviation");
+    let (r0, r1) = range("fig3_observed_decay_rate_1_s");
+    format!(
+        "{} Fig. 3 cells classed irregular have a stable antisymmetric orbit ({}). \
+         The orbit's leading multiplier predicts an approach with e-folding time {t0:.0}–{t1:.0} s; \
+         a run seeded on the orbit (deviation scaled by 1 + ε) ends within {d0:.1e}–{d1:.1e} (relative \
+         half-amplitude) of it after its run length; the Fig. 3 run's relative distance to the orbit's \
+         half-amplitude over [5000, 10000] s decays at {r0:.1e}–{r1:.1e} 1/s against the predicted \
+         1/τ. Answers: {} coexisting_attractor (the orbit attracts its neighbourhood but the Fig. 3 run \
+         does not enter it: another, non-periodic attractor, or a transient far slower than the orbit's \
+         own approach), {} slow_transient, {} undecided, {} orbit_not_holding_seeded_run.",
+        probes.len(),
+        cells.join("; "),
+        count("coexisting_attractor"),
+        count("slow_transient"),
+        count("undecided"),
+        count("orbit_not_holding_seeded_run"),
+    )
+}
