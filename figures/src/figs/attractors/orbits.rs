@@ -34,7 +34,8 @@
 //! error (with Newton's last residual); the next cell tries its neighbours
 //! (the last orbit found) and then restarts. The restarts are budgeted per
 //! band and class along a row: at most 3 simulated approaches and one Hopf
-//! continuation (a reason says when a start was not tried for that cause).
+//! continuation, and the Hopf continuation only within 1.5 in Pe of the
+//! Hopf point (a reason says when a start was not tried for that cause).
 //!
 //! **Stability.** The leading Ritz multiplier of each class carries an error
 //! estimate `ρ` (`solver::orbit::leading`); the verdict is the leading one's
@@ -479,6 +480,12 @@ fn hopf_point(
     h
 }
 
+/// Largest distance in Pe from the Hopf point a chain is started by the
+/// dense continuation: at N 64 one continuation from the Hopf point (Pe
+/// ~5.7) to Pe 11 took over 2 min of CPU per class and row (measured,
+/// loaded), more than all other cells of the row together.
+const MAX_HOPF_DISTANCE: f64 = 1.5;
+
 /// Most simulated approaches per band and class along a row (each ~1–4 s).
 const MAX_SIMULATIONS: usize = 3;
 
@@ -500,6 +507,7 @@ impl Budget {
 
 /// Solve one cell from the guesses in order (module docs); the orbit and
 /// its seed, or every guess's error.
+#[allow(clippy::too_many_arguments)]
 fn solve_cell(
     gamma: f64,
     branch: Branch,
@@ -507,6 +515,7 @@ fn solve_cell(
     model: &Model,
     chain: &[Prev],
     nw: &Newton,
+    pe_hopf: f64,
     budget: &mut Budget,
 ) -> Result<(LeadingOrbit, &'static str), String> {
     let mut errors = Vec::new();
@@ -533,6 +542,14 @@ fn solve_cell(
             "simulation: not tried ({MAX_SIMULATIONS} already tried at N {})",
             cell.n
         ));
+    }
+    if cell.pe - pe_hopf > MAX_HOPF_DISTANCE {
+        errors.push(format!(
+            "hopf_continuation: not tried (Pe {} is {:.2} above the Hopf point, more than {MAX_HOPF_DISTANCE}: minutes of dense continuation)",
+            cell.pe,
+            cell.pe - pe_hopf
+        ));
+        return Err(errors.join("; "));
     }
     if budget.hopf_tried(cell.n) {
         errors.push(format!(
@@ -565,7 +582,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
             ));
             continue;
         }
-        match hopf_point(&mut hopf, gamma, branch, cell) {
+        let pe_h = match hopf_point(&mut hopf, gamma, branch, cell) {
             None => {
                 out.push(ClassOrbit::missing(
                     Status::NoBranch,
@@ -580,8 +597,8 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                 ));
                 continue;
             }
-            _ => {}
-        }
+            Some(h) => h,
+        };
         let model = match Model::new(params(gamma, cell.pe, cell.n)) {
             Ok(m) => m,
             Err(e) => {
@@ -590,7 +607,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
             }
         };
         let t0 = std::time::Instant::now();
-        let got = solve_cell(gamma, branch, cell, &model, &chain, nw, &mut budget);
+        let got = solve_cell(gamma, branch, cell, &model, &chain, nw, pe_h, &mut budget);
         if std::env::var_os("PORODROP_ATTRACTORS_DEBUG").is_some() {
             eprintln!(
                 "attractors: γ {gamma:e} {} Pe {} N {}: {} ({:.1} s)",
