@@ -16,7 +16,10 @@
 //!    (1 and 2 start the subspace iteration from the last orbit's subspace);
 //! 3. `regridded`: where the resolution band changes, the last orbit
 //!    interpolated to the new nodes (barycentric, exact for the polynomial);
-//! 4. `simulation`: a simulated approach to the orbit from the weakly
+//! 4. `bridged`: from the chain's last orbit in quarter steps of Pe (across
+//!    a band change: first the last orbit on the new nodes at its own Pe),
+//!    where a whole step's Newton leaves the admissible states;
+//! 5. `simulation`: a simulated approach to the orbit from the weakly
 //!    perturbed HSS (`solver::orbit::guess::from_simulation`, at most
 //!    `sim_t_max_s`), which finds the orbit if it attracts within its class
 //!    (the symmetric run is kept symmetric). Cheap (~0.5 s), so it is tried
@@ -24,7 +27,7 @@
 //!    point, the first cell of a new band whose regridded guess failed,
 //!    every cell after a failure). Where two orbits of a class coexist it
 //!    finds the attracting one;
-//! 5. `hopf_continuation`: pseudo-arclength continuation from the Hopf point
+//! 6. `hopf_continuation`: pseudo-arclength continuation from the Hopf point
 //!    at the cell's `N` ([`continue_branch`], dense: ~30–60 s CPU, stopped as
 //!    soon as the branch passes the cell's Pe), then Newton–Picard at the
 //!    cell's Pe from the last point: the orbit born at the Hopf point, also
@@ -95,7 +98,7 @@ pub struct ClassOrbit {
     /// Why not found (empty when found).
     pub reason: String,
     /// The guess Newton converged from: `extrapolated`, `neighbour`,
-    /// `regridded`, `hopf_continuation`, `simulation`.
+    /// `regridded`, `bridged`, `simulation`, `hopf_continuation`.
     pub seed: String,
     /// What decided the stability: `leading` (Ritz values with their
     /// estimates) or `dense` (the full spectrum, where the leading one was
@@ -433,6 +436,44 @@ fn from_hopf(
     )
 }
 
+/// Sub-steps in Pe of the `bridged` guess.
+const BRIDGE_SUBSTEPS: usize = 4;
+
+/// The `bridged` guess: from the chain's last orbit to the cell in
+/// [`BRIDGE_SUBSTEPS`] equal steps of Pe, each solved by Newton–Picard from
+/// the previous one (subspace reused); across a band change the last orbit is
+/// first regridded and solved at its own Pe on the new nodes (a change of
+/// resolution only), then stepped. Newton steps from a whole grid step
+/// away can leave the admissible states (`c <= -1`); a quarter step keeps
+/// the guess closer.
+fn bridged(
+    gamma: f64,
+    branch: Branch,
+    cell: &RowCell,
+    model: &Model,
+    chain: &[Prev],
+    nw: &Newton,
+) -> Result<LeadingOrbit, solver::Error> {
+    let last = chain
+        .last()
+        .ok_or_else(|| solver::Error::Invalid("no chain".into()))?;
+    let (sh, lopts) = (nw.shooting(cell.dt_s), nw.leading());
+    let (mut x, mut t, mut sub) = (last.x0.clone(), last.period_s, Some(last.subspace.clone()));
+    if last.n != cell.n {
+        let from = Model::new(params(gamma, last.pe, last.n))?;
+        let at = Model::new(params(gamma, last.pe, cell.n))?;
+        let o = solve_leading(&at, branch, &regrid(&from, &at, &x), t, &sh, &lopts, None)?;
+        (x, t, sub) = (o.x0, o.period_s, Some(o.subspace));
+    }
+    for j in 1..BRIDGE_SUBSTEPS {
+        let pe = last.pe + (cell.pe - last.pe) * j as f64 / BRIDGE_SUBSTEPS as f64;
+        let m = Model::new(params(gamma, pe, cell.n))?;
+        let o = solve_leading(&m, branch, &x, t, &sh, &lopts, sub.take())?;
+        (x, t, sub) = (o.x0, o.period_s, Some(o.subspace));
+    }
+    solve_leading(model, branch, &x, t, &sh, &lopts, sub)
+}
+
 /// The cheap chain start: a simulated approach to the orbit at half the
 /// cell's step (the simulated period is certified from step-interpolated
 /// crossing times; at dt 0.1 s their jitter on the 27-s symmetric period
@@ -530,6 +571,12 @@ fn solve_cell(
             }
         }
         Err(e) => errors.push(format!("chain: {e}")),
+    }
+    if !chain.is_empty() {
+        match bridged(gamma, branch, cell, model, chain, nw) {
+            Ok(o) => return Ok((o, "bridged")),
+            Err(e) => errors.push(format!("bridged: {e}")),
+        }
     }
     if budget.simulations(cell.n) < MAX_SIMULATIONS {
         budget.used.push((cell.n, false));
