@@ -292,6 +292,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         serde_json::Value::Array(switching.iter().map(|r| table::switch_entry(r)).collect()),
     );
     extra.insert("pe65".into(), p65.table);
+    extra.insert("pe65_answer".into(), serde_json::Value::String(p65.text));
     // Leading against dense multipliers on a few cells (check.rs).
     let chk = check::run(&rows, &cfg.dense_check, &cfg.orbit);
     numbers.insert("dense_check_entries".into(), chk.entries.len() as f64);

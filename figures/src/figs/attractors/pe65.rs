@@ -13,6 +13,7 @@
 //! grows at the HSS rate) and the projection of the seed on the Floquet
 //! mode: it is an order-of-magnitude estimate (one e-fold is `1/λ`).
 
+use super::orbits::Status;
 use super::table::Row;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -37,6 +38,10 @@ pub struct Answer {
     pub numbers: BTreeMap<String, f64>,
     /// One object per cell.
     pub table: Value,
+    /// The answer per cell in words (`coexisting_attractor` where the
+    /// symmetric orbit is stable, `slow_transient` where it escapes at a
+    /// positive exponent).
+    pub text: String,
 }
 
 /// `γ` as a key fragment: `0`, `1.00e-5`, `3.16e-6`.
@@ -52,6 +57,7 @@ pub fn gamma_tag(g: f64) -> String {
 pub fn answer(q: &Question, rows: &[Row]) -> Answer {
     let mut numbers = BTreeMap::new();
     let mut table = Vec::new();
+    let mut texts: Vec<String> = Vec::new();
     for r in rows
         .iter()
         .filter(|r| r.cell.pe == q.pe && r.cell.gamma_kg_s <= q.gamma_max_kg_s)
@@ -80,7 +86,34 @@ pub fn answer(q: &Question, rows: &[Row]) -> Answer {
         if let Some(t) = switched {
             numbers.insert(format!("{tag}_switch_time_s"), t);
         }
+        let answer = match (r.sym.status, lam) {
+            (Status::Stable, _) => "coexisting_attractor",
+            (Status::Unstable, Some(l)) if l > 0.0 => "slow_transient",
+            _ => "undecided",
+        };
+        let e_fold = lam.filter(|l| *l > 0.0).map(|l| 1.0 / l);
+        texts.push(match answer {
+            "coexisting_attractor" => format!(
+                "γ {}: the symmetric (resting) oscillation is a stable orbit (antisymmetric |μ| {:.4}, exponent {:.2e} 1/s){}",
+                gamma_tag(g),
+                r.sym.mu_anti.unwrap_or(f64::NAN),
+                lam.unwrap_or(f64::NAN),
+                if r.anti.stable() { ", coexisting with the stable antisymmetric orbit (bistable)" } else { "" }
+            ),
+            "slow_transient" => format!(
+                "γ {}: the symmetric oscillation is unstable with exponent {:.2e} 1/s (e-folding {:.0} s): a slow transient; predicted escape {} s for the seeds {:?}, the Fig. 3 run switched at {} s",
+                gamma_tag(g),
+                lam.unwrap_or(f64::NAN),
+                e_fold.unwrap_or(f64::NAN),
+                escapes.iter().map(|(_, e)| e.map_or("-".to_string(), |e| format!("{e:.0}"))).collect::<Vec<_>>().join(" / "),
+                q.seed_amplitudes,
+                switched.map_or("-".to_string(), |t| format!("{t:.0}"))
+            ),
+            _ => format!("γ {}: undecided (symmetric orbit {})", gamma_tag(g), r.sym.status.label()),
+        });
         table.push(json!({
+            "answer": answer,
+            "e_fold_s": e_fold,
             "gamma_kg_s": g,
             "fig3_class": r.cell.class.label(),
             "verdict": r.verdict.label(),
@@ -97,5 +130,6 @@ pub fn answer(q: &Question, rows: &[Row]) -> Answer {
     Answer {
         numbers,
         table: Value::Array(table),
+        text: texts.join("; "),
     }
 }
