@@ -27,21 +27,24 @@
 //! and their attractor's numbers, the Pe 6.5 table, wall times),
 //! `paper/figures/attractors.{png,svg}`.
 
+pub mod check;
 pub mod draw;
+pub mod job;
 pub mod orbits;
 pub mod pe65;
+pub mod persist;
 pub mod table;
 pub mod verdict;
 pub mod window;
 
 use super::common::*;
 use super::fig3;
-use orbits::{row_class, ClassOrbit, Newton, RowCell};
+use job::{row_job, RowRun};
+use orbits::{Newton, RowCell};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use solver::orbit::Branch;
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::time::Instant;
 use table::Row;
 use verdict::{verdict, Verdict};
@@ -59,6 +62,10 @@ pub struct Config {
     pub transients: window::Test,
     /// The Pe 6.5 question.
     pub pe65: pe65::Question,
+    /// Irregular cells with a stable antisymmetric orbit.
+    pub persistence: persist::Probe,
+    /// Cells where the leading multipliers are checked against the dense spectrum.
+    pub dense_check: check::DenseCheck,
 }
 
 impl Config {
@@ -68,6 +75,14 @@ impl Config {
         let bad = |m: &str| Err(FigError::Other(format!("{ID} config: {m}")));
         if !(c.orbit.tol > 0.0 && c.orbit.tol < 1e-3) || c.orbit.max_iterations == 0 {
             return bad("orbit.tol must lie in (0, 1e-3) and orbit.max_iterations be >= 1");
+        }
+        let o = &c.orbit;
+        if o.per_class < 2
+            || o.max_passes == 0
+            || !(o.mu_tol > 0.0 && o.mu_tol < 1e-2)
+            || !(o.sim_t_max_s > 0.0 && o.sim_t_max_s.is_finite())
+        {
+            return bad("orbit.per_class must be >= 2, orbit.max_passes >= 1, orbit.mu_tol in (0, 1e-2) and orbit.sim_t_max_s > 0");
         }
         if c.transients.sub_windows < 3
             || c.transients.sigmas.is_nan()
@@ -82,6 +97,15 @@ impl Config {
         {
             return bad("pe65.seed_amplitudes must lie in (0, 1)");
         }
+        let p = &c.persistence;
+        let ok = p.seed_perturbation > 0.0
+            && p.seed_perturbation < 0.5
+            && p.tail_s > 0.0
+            && p.t_end_s >= p.tail_s
+            && p.t_end_s.is_finite();
+        if !ok {
+            return bad("persistence.seed_perturbation must lie in (0, 0.5) and 0 < persistence.tail_s <= persistence.t_end_s");
+        }
         Ok(c)
     }
 
@@ -92,69 +116,6 @@ impl Config {
             .map_err(|e| FigError::Other(format!("cannot read {}: {e}", p.display())))?;
         Self::from_toml(&text)
     }
-}
-
-/// One cached `(γ, class)` job.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct RowRun {
-    /// Friction (kg/s).
-    pub gamma_kg_s: f64,
-    /// `symmetric` / `antisymmetric`.
-    pub branch: String,
-    /// Per cell of the row, in Pe order.
-    pub orbits: Vec<ClassOrbit>,
-    /// Wall time of the computation (s; not in the Parquet file).
-    pub wall_s: f64,
-}
-
-/// Cache key of one job: it hashes the sources of this file and of
-/// [`orbits`] (what a job computes) beside the solver's revision hash, so it
-/// follows the code by itself; no version number to bump.
-pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> String {
-    let mut parts = format!("gamma {gamma:e} branch {}\n{nw:?}\n", branch.name());
-    for c in cells {
-        parts.push_str(&format!("{:e} {} {:e} {}\n", c.pe, c.n, c.dt_s, c.unstable));
-    }
-    fig3::solver_keyed_hash(
-        "porodrop attractors row v1",
-        &[
-            parts.as_bytes(),
-            include_str!("attractors/orbits.rs").as_bytes(),
-            include_str!("attractors.rs").as_bytes(),
-        ],
-    )
-}
-
-/// Run (or read from `cache`) one job.
-pub fn row_job(
-    cache: &Path,
-    gamma: f64,
-    branch: Branch,
-    cells: &[RowCell],
-    nw: &Newton,
-    force: bool,
-) -> Result<(RowRun, String, bool), FigError> {
-    let key = job_key(gamma, branch, cells, nw);
-    let path = cache.join(format!("{key}.json"));
-    if !force {
-        if let Some(r) = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|t| serde_json::from_str::<RowRun>(&t).ok())
-        {
-            return Ok((r, key, true));
-        }
-    }
-    let t0 = Instant::now();
-    let orbits = row_class(gamma, branch, cells, nw);
-    let run = RowRun {
-        gamma_kg_s: gamma,
-        branch: branch.name().into(),
-        orbits,
-        wall_s: t0.elapsed().as_secs_f64(),
-    };
-    let text = serde_json::to_string(&run).map_err(|e| FigError::Other(e.to_string()))?;
-    crate::io::write_atomic(&path, text.as_bytes())?;
-    Ok((run, key, false))
 }
 
 /// The Fig. 3 rows (`phase_diagram.parquet`), building Fig. 3 first (a
@@ -254,14 +215,27 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
                 .and_then(|s| fig3::load_cell(&fig3_cache, s, f3.early_exit.as_ref()));
             let win = run.as_ref().and_then(|r| {
                 let cut = c3.transient_cut_s?;
-                window::stationarity(
+                let t_end = f3.base.run.t_end_s;
+                let mut w = window::stationarity(
                     &r.t_s,
                     &r.position_um,
                     &r.velocity_um_s,
                     cut,
-                    f3.base.run.t_end_s,
+                    t_end,
                     &cfg.transients,
-                )
+                )?;
+                // The one switch time (window.rs): from the symmetric
+                // orbit's level where found, with the antisymmetric period.
+                let tail = (t_end - cut) / cfg.transients.sub_windows as f64;
+                w.switch_time_s = window::switch_time(
+                    &r.t_s,
+                    &r.position_um,
+                    sym.position_amplitude_um.unwrap_or(w.amplitude_um[0]),
+                    tail,
+                    anti.period_s.unwrap_or(w.period_estimate_s),
+                    cfg.transients.floor_amplitude_um,
+                );
+                Some(w)
             });
             if let Some(r) = run {
                 series.insert((g.to_bits(), c3.pe.to_bits()), r);
@@ -293,7 +267,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     crate::io::write_parquet_atomic(&pq, &mut table::frame(&rows)?, &meta)?;
     let stem = figure_dir().join(ID);
     draw::plot(&rows, &stem)?;
-    let p65 = pe65::answer(&cfg.pe65, &rows, &series, cfg.transients.floor_amplitude_um);
+    let p65 = pe65::answer(&cfg.pe65, &rows);
     let mut numbers = BTreeMap::new();
     let mut extra = BTreeMap::new();
     for v in Verdict::ALL {
@@ -318,6 +292,42 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         serde_json::Value::Array(switching.iter().map(|r| table::switch_entry(r)).collect()),
     );
     extra.insert("pe65".into(), p65.table);
+    extra.insert("pe65_answer".into(), serde_json::Value::String(p65.text));
+    // Leading against dense multipliers on a few cells (check.rs).
+    let chk = check::run(&rows, &cfg.dense_check, &cfg.orbit);
+    numbers.insert("dense_check_entries".into(), chk.entries.len() as f64);
+    numbers.insert("dense_check_max_abs_mu_diff".into(), chk.max_diff);
+    numbers.insert("dense_check_max_estimate".into(), chk.max_estimate);
+    numbers.insert("dense_check_disagreements".into(), chk.disagreements as f64);
+    extra.insert(
+        "dense_check".into(),
+        serde_json::Value::Array(chk.entries.clone()),
+    );
+    // Irregular cells with a stable antisymmetric orbit (persist.rs).
+    let probes: Vec<serde_json::Value> = rows
+        .iter()
+        .filter_map(|r| {
+            let run = series.get(&(r.cell.gamma_kg_s.to_bits(), r.cell.pe.to_bits()));
+            persist::probe(r, run, &cfg.persistence)
+        })
+        .collect();
+    for a in [
+        "slow_transient",
+        "coexisting_attractor",
+        "undecided",
+        "orbit_not_holding_seeded_run",
+    ] {
+        let k = probes.iter().filter(|p| p["answer"] == a).count();
+        numbers.insert(format!("irregular_stable_orbit_{a}"), k as f64);
+    }
+    extra.insert(
+        "irregular_with_stable_antisymmetric_orbit_answer".into(),
+        serde_json::Value::String(persist::summary_text(&probes)),
+    );
+    extra.insert(
+        "irregular_with_stable_antisymmetric_orbit".into(),
+        serde_json::Value::Array(probes),
+    );
     let sum = dir.join("summary.json");
     let mut m = summary_of(&numbers);
     m.extend(extra);
@@ -326,6 +336,12 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let wall: BTreeMap<String, f64> = by_job
         .values()
         .map(|r| (format!("{}_{:e}", r.branch, r.gamma_kg_s), r.wall_s))
+        .chain(
+            chk.dense_wall_s
+                .iter()
+                .enumerate()
+                .map(|(k, w)| (format!("dense_check_{k}_s"), *w)),
+        )
         .chain(std::iter::once((
             "target_s".to_string(),
             start.elapsed().as_secs_f64(),

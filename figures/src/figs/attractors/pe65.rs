@@ -6,18 +6,15 @@
 //! predicted for a seed `A_seed` of the antisymmetric component on the
 //! symmetric orbit, `t_esc = ln(A_sat / A_seed) / λ` (`λ > 0`), with
 //! `A_sat` the antisymmetric orbit's half-amplitude of `c(0, t)` (1 if that
-//! orbit was not found); and when the cell's Fig. 3 run actually switched:
-//! the first time the half-amplitude of `X(0, t)` over a sliding window of
-//! `max(2 T_as, 100 s)` passes the midpoint between the symmetric orbit's and
-//! the run's last 1000 s (no switch if the last 1000 s are below twice the
-//! symmetric orbit's amplitude or below the rest floor `floor_amplitude_um`). The prediction ignores the approach to the
+//! orbit was not found); and when the cell's Fig. 3 run actually switched
+//! (the one switch time, [`super::window::switch_time`], computed for every
+//! simulated cell in `attractors.rs`). The prediction ignores the approach to the
 //! symmetric orbit from the HSS (during which the antisymmetric component
 //! grows at the HSS rate) and the projection of the seed on the Floquet
 //! mode: it is an order-of-magnitude estimate (one e-fold is `1/λ`).
 
+use super::orbits::Status;
 use super::table::Row;
-use super::window::{crossing_time, half_range};
-use crate::figs::fig3::CellRun;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -41,6 +38,10 @@ pub struct Answer {
     pub numbers: BTreeMap<String, f64>,
     /// One object per cell.
     pub table: Value,
+    /// The answer per cell in words (`coexisting_attractor` where the
+    /// symmetric orbit is stable, `slow_transient` where it escapes at a
+    /// positive exponent).
+    pub text: String,
 }
 
 /// `γ` as a key fragment: `0`, `1.00e-5`, `3.16e-6`.
@@ -52,45 +53,11 @@ pub fn gamma_tag(g: f64) -> String {
     }
 }
 
-/// When the run switched from the symmetric oscillation (s), if it did.
-pub fn switch_time(
-    run: &CellRun,
-    sym_amplitude_um: f64,
-    anti_period_s: Option<f64>,
-    floor_um: f64,
-) -> Option<f64> {
-    let t_end = *run.t_s.last()?;
-    let last: Vec<f64> = run
-        .t_s
-        .iter()
-        .zip(&run.position_um)
-        .filter(|(t, _)| **t >= t_end - 1000.0)
-        .map(|(_, x)| *x)
-        .collect();
-    let fin = half_range(&last);
-    if fin.is_nan() || fin <= (2.0 * sym_amplitude_um).max(floor_um) {
-        return None;
-    }
-    let len = (2.0 * anti_period_s.unwrap_or(50.0)).max(100.0);
-    crossing_time(
-        &run.t_s,
-        &run.position_um,
-        run.t_s[0],
-        len,
-        0.5 * (sym_amplitude_um + fin),
-        true,
-    )
-}
-
-/// Answer `q` from the rows and the cells' series (keyed by the bits of `(γ, Pe)`).
-pub fn answer(
-    q: &Question,
-    rows: &[Row],
-    series: &BTreeMap<(u64, u64), CellRun>,
-    floor_um: f64,
-) -> Answer {
+/// Answer `q` from the rows (their switch times included).
+pub fn answer(q: &Question, rows: &[Row]) -> Answer {
     let mut numbers = BTreeMap::new();
     let mut table = Vec::new();
+    let mut texts: Vec<String> = Vec::new();
     for r in rows
         .iter()
         .filter(|r| r.cell.pe == q.pe && r.cell.gamma_kg_s <= q.gamma_max_kg_s)
@@ -104,10 +71,7 @@ pub fn answer(
             .iter()
             .map(|&s| (s, lam.filter(|l| *l > 0.0).map(|l| (a_sat / s).ln() / l)))
             .collect();
-        let switched = series
-            .get(&(g.to_bits(), r.cell.pe.to_bits()))
-            .zip(r.sym.position_amplitude_um)
-            .and_then(|(run, a)| switch_time(run, a, r.anti.period_s, floor_um));
+        let switched = r.window.as_ref().and_then(|w| w.switch_time_s);
         if let Some(l) = lam {
             numbers.insert(format!("{tag}_exponent_anti_1_s"), l);
         }
@@ -122,7 +86,34 @@ pub fn answer(
         if let Some(t) = switched {
             numbers.insert(format!("{tag}_switch_time_s"), t);
         }
+        let answer = match (r.sym.status, lam) {
+            (Status::Stable, _) => "coexisting_attractor",
+            (Status::Unstable, Some(l)) if l > 0.0 => "slow_transient",
+            _ => "undecided",
+        };
+        let e_fold = lam.filter(|l| *l > 0.0).map(|l| 1.0 / l);
+        texts.push(match answer {
+            "coexisting_attractor" => format!(
+                "γ {}: the symmetric (resting) oscillation is a stable orbit (antisymmetric |μ| {:.4}, exponent {:.2e} 1/s){}",
+                gamma_tag(g),
+                r.sym.mu_anti.unwrap_or(f64::NAN),
+                lam.unwrap_or(f64::NAN),
+                if r.anti.stable() { ", coexisting with the stable antisymmetric orbit (bistable)" } else { "" }
+            ),
+            "slow_transient" => format!(
+                "γ {}: the symmetric oscillation is unstable with exponent {:.2e} 1/s (e-folding {:.0} s): a slow transient; predicted escape {} s for the seeds {:?}, the Fig. 3 run switched at {} s",
+                gamma_tag(g),
+                lam.unwrap_or(f64::NAN),
+                e_fold.unwrap_or(f64::NAN),
+                escapes.iter().map(|(_, e)| e.map_or("-".to_string(), |e| format!("{e:.0}"))).collect::<Vec<_>>().join(" / "),
+                q.seed_amplitudes,
+                switched.map_or("-".to_string(), |t| format!("{t:.0}"))
+            ),
+            _ => format!("γ {}: undecided (symmetric orbit {})", gamma_tag(g), r.sym.status.label()),
+        });
         table.push(json!({
+            "answer": answer,
+            "e_fold_s": e_fold,
             "gamma_kg_s": g,
             "fig3_class": r.cell.class.label(),
             "verdict": r.verdict.label(),
@@ -139,5 +130,6 @@ pub fn answer(
     Answer {
         numbers,
         table: Value::Array(table),
+        text: texts.join("; "),
     }
 }
