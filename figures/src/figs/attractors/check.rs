@@ -18,7 +18,6 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use solver::orbit::{solve, Branch};
 use solver::stability::Symmetry;
-use solver::{Model, Params};
 use std::time::Instant;
 
 /// `[dense_check]`: the cells `[γ (kg/s), Pe]`.
@@ -54,13 +53,7 @@ fn one(
         return None;
     }
     let (x0, t, steps) = (o.x0.as_ref()?, o.period_s?, o.steps?);
-    let model = Model::new(Params {
-        gamma: row.cell.gamma_kg_s,
-        pe: row.cell.pe,
-        n: row.cell.n as usize,
-        ..Params::default()
-    })
-    .ok()?;
+    let model = row.model()?;
     let t0 = Instant::now();
     let d = solve(&model, branch, x0, t, &nw.shooting(same_map_dt(t, steps))).ok()?;
     let wall = t0.elapsed().as_secs_f64();

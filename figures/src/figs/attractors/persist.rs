@@ -39,7 +39,6 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use solver::orbit::period_map::FlowMap;
 use solver::scheme::tableau::ars443;
-use solver::{Model, Params};
 
 /// `[persistence]` of `figures/scenes/attractors.toml`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -57,13 +56,7 @@ pub struct Probe {
 /// from the orbit state `x0` (scaled as in the module docs), `None` if the
 /// run fails.
 fn seeded_run(row: &Row, x0: &[f64], p: &Probe) -> Option<Vec<f64>> {
-    let model = Model::new(Params {
-        gamma: row.cell.gamma_kg_s,
-        pe: row.cell.pe,
-        n: row.cell.n as usize,
-        ..Params::default()
-    })
-    .ok()?;
+    let model = row.model()?;
     let n = model.n();
     let c0 = model.params.c0;
     let mut x: Vec<f64> = x0

@@ -26,6 +26,19 @@ pub struct Row {
     pub window: Option<Stationarity>,
 }
 
+impl Row {
+    /// The paper's model at this cell's γ, Pe and `N` (`None` if invalid).
+    pub fn model(&self) -> Option<solver::Model> {
+        solver::Model::new(solver::Params {
+            gamma: self.cell.gamma_kg_s,
+            pe: self.cell.pe,
+            n: self.cell.n as usize,
+            ..solver::Params::default()
+        })
+        .ok()
+    }
+}
+
 fn orbit_columns(prefix: &str, rows: &[Row], get: fn(&Row) -> &ClassOrbit) -> Vec<Column> {
     let o = |f: &dyn Fn(&ClassOrbit) -> Option<f64>| -> Vec<Option<f64>> {
         rows.iter().map(|r| f(get(r))).collect()

@@ -164,7 +164,9 @@ pub fn scan(
                 Some(bad.0)
             } else {
                 let x = (bad.0 + 4.0 * (bad.0 - x_last)).clamp(range[0], range[1]);
-                let v = eval(path, x).get(pe_key);
+                // The stability problem alone: only Pe_cr is wanted there.
+                evals += 1;
+                let v = path.eval(x, &[Part::Stability]).get(pe_key);
                 past_hopf(v).then_some(x)
             };
             let hopf = far.map(|xf| {
