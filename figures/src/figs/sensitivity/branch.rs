@@ -222,21 +222,9 @@ fn hopf_point(path: &mut Path, pe_key: &str, pe: f64, x_in: f64, x_out: f64) -> 
             1.0
         }
     };
-    let (a, b) = if x_in < x_out {
-        (x_in, x_out)
-    } else {
-        (x_out, x_in)
-    };
-    let (ha, hb) = (h(a), h(b));
-    let mut it = super::hss::Illinois::new(a, ha, b, hb);
-    let mut evals = 2;
-    while it.b - it.a > 1e-4 && evals < 40 {
-        let m = it.propose();
-        let hm = h(m);
-        evals += 1;
-        it.update(m, hm, hm.signum() == it.gb.signum());
-    }
-    (0.5 * (it.a + it.b), evals)
+    let (h_in, h_out) = (h(x_in), h(x_out));
+    let (x, n) = super::hss::Illinois::solve(h, (x_in, h_in), (x_out, h_out), 1e-4, 38);
+    (x, n + 2)
 }
 
 fn fmt_target(t: f64) -> String {

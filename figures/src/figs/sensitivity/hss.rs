@@ -121,6 +121,38 @@ impl Illinois {
         }
     }
 
+    /// Refine the bracket `(a, g_a)`, `(b, g_b)` (either order, values of
+    /// opposite signs) of `g` until it is at most `tol` wide or `max_evals`
+    /// evaluations are spent; returns `(x, evaluations)`, `x` the bracket's
+    /// midpoint, an exact zero, or `NaN` where `g` is not finite.
+    pub fn solve(
+        mut g: impl FnMut(f64) -> f64,
+        (a, ga): (f64, f64),
+        (b, gb): (f64, f64),
+        tol: f64,
+        max_evals: usize,
+    ) -> (f64, usize) {
+        let mut it = if a < b {
+            Illinois::new(a, ga, b, gb)
+        } else {
+            Illinois::new(b, gb, a, ga)
+        };
+        let mut evals = 0;
+        while it.b - it.a > tol && evals < max_evals {
+            let m = it.propose();
+            let gm = g(m);
+            evals += 1;
+            if !gm.is_finite() {
+                return (f64::NAN, evals);
+            }
+            if gm == 0.0 {
+                return (m, evals);
+            }
+            it.update(m, gm, gm.signum() == it.gb.signum());
+        }
+        (0.5 * (it.a + it.b), evals)
+    }
+
     /// The next point: the secant root, or the midpoint where that root
     /// falls outside the bracket (or is not finite).
     pub fn propose(&self) -> f64 {

@@ -396,26 +396,8 @@ fn illinois(path: &mut Path, parts: &[Part], key: &str, target: f64, b: [f64; 4]
     if b[1] == 0.0 {
         return (b[0], 0);
     }
-    let (lo, hi) = if b[0] < b[2] {
-        (b[0..2].to_vec(), b[2..4].to_vec())
-    } else {
-        (b[2..4].to_vec(), b[0..2].to_vec())
-    };
-    let mut it = super::hss::Illinois::new(lo[0], lo[1], hi[0], hi[1]);
-    let mut evals = 0;
-    while it.b - it.a > 1e-4 && evals < 40 {
-        let m = it.propose();
-        let gm = path.eval(m, parts).get(key) - target;
-        evals += 1;
-        if !gm.is_finite() {
-            return (f64::NAN, evals);
-        }
-        if gm == 0.0 {
-            return (m, evals);
-        }
-        it.update(m, gm, gm.signum() == it.gb.signum());
-    }
-    (0.5 * (it.a + it.b), evals)
+    let g = |x: f64| path.eval(x, parts).get(key) - target;
+    super::hss::Illinois::solve(g, (b[0], b[1]), (b[2], b[3]), 1e-4, 40)
 }
 
 /// Every root search of [`TO_FIX`] × [`Param::ALL`], in parallel.
