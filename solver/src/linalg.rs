@@ -1,5 +1,5 @@
 //! Small dense matrices: a row-major [`Dense`] type for the hot loop
-//! (allocation-free, sequential, deterministic mat-vecs) and thin bridges to
+//! (allocation-free, sequential, deterministic mat-vecs by faer's `matmul`) and thin bridges to
 //! faer for factorisations and eigenvalues (always with `Par::Seq`: at our
 //! sizes, `2N ≈ 240`, threads cost more than they save and would blur
 //! determinism).
@@ -96,23 +96,44 @@ impl Dense {
     }
 
     /// `y = A x` into a caller-provided buffer (no allocation).
+    ///
+    /// faer's `matmul` (`Par::Seq`) on the row-major view: its kernels pick
+    /// the CPU's SIMD width and FMA at run time (pulp), where the former
+    /// row-dot loop ([`dot`] per row) is compiled for baseline x86-64 (SSE2,
+    /// no FMA). Whole-process farm-bench A/B (this against the row dots, 2-core
+    /// AMD EPYC with AVX2/FMA, loaded): `porodrop simulate --pe 6 --t-end
+    /// 3000 --scheme ars443 --dt 0.05` CPU 0.805 (0.72–0.88 over 5 pairs),
+    /// `porodrop figure sensitivity --force --jobs 1` CPU 0.921 (193.7 s
+    /// against 210.3 s). The isolated product
+    /// (`cargo run --example matvec_probe -p porodrop-solver`) is within its
+    /// noise of the row dots at N 48 and 64, 10 % faster at N 80. Same
+    /// machine, same bytes on every call (the summation order is fixed per
+    /// CPU; across CPUs it may differ, see README).
     #[inline]
     pub fn apply_into(&self, x: &[f64], y: &mut [f64]) {
         assert_eq!(x.len(), self.cols, "apply_into: x has the wrong length");
         assert_eq!(y.len(), self.rows, "apply_into: y has the wrong length");
-        for (i, yi) in y.iter_mut().enumerate() {
-            *yi = dot(self.row(i), x);
-        }
+        self.product(x, y, Accum::Replace, 1.0);
     }
 
-    /// `y += s A x` (no allocation).
+    /// `y += s A x` (no allocation; faer's `matmul`, as [`Dense::apply_into`]).
     #[inline]
     pub fn apply_add(&self, s: f64, x: &[f64], y: &mut [f64]) {
         assert_eq!(x.len(), self.cols);
         assert_eq!(y.len(), self.rows);
-        for (i, yi) in y.iter_mut().enumerate() {
-            *yi += s * dot(self.row(i), x);
-        }
+        self.product(x, y, Accum::Add, s);
+    }
+
+    /// `y (accum) s A x` by faer's `matmul` with `Par::Seq`.
+    fn product(&self, x: &[f64], y: &mut [f64], accum: Accum, s: f64) {
+        faer::linalg::matmul::matmul(
+            MatMut::from_column_major_slice_mut(y, self.rows, 1),
+            accum,
+            self.view(),
+            MatRef::from_column_major_slice(x, self.cols, 1),
+            s,
+            Par::Seq,
+        );
     }
 
     /// Allocating convenience wrapper of [`Dense::apply_into`].

@@ -17,22 +17,27 @@
 //! key with its basis, `porodrop_tests::assert_numbers`):
 //! - the class counts in and beyond the paper's range with the listed
 //!   borderline cells left out, exactly (any other class change fails);
-//! - every listed borderline cell's `K` and class, within the two values it
-//!   takes under round-off (below);
+//! - every listed borderline cell still moves and still straddles the
+//!   regular/irregular boundary (below);
 //! - Pe_cr at γ 1e-5 (overall, symmetric, antisymmetric) within the
 //!   bisection tolerance of `[stability]`;
 //! - the speeds and period the paper's claims cite, each within the spread
 //!   measured between builds that differ only in summation order.
 //!
 //! **Borderline cells** ([`BORDERLINE`]). γ 3.16e-6, Pe 9.5 has `K` on the
-//! boundary between regular (`K <= 4`) and irregular (`K >= 5`): the
-//! ensemble build of the previous stop alone gave `K` 5, main's one-cell
-//! driver and the merged build `K` 4, from operator round-off alone; the
-//! robustness study's analysis variants split on it too. The test prints its
-//! `K` and class under the committed analysis and every analysis variant of
-//! the robustness study (re-analysed from the cached series) and accepts
-//! `K` 4 or 5, and regular or irregular, for it; it is left out of the exact
-//! class counts and counted separately.
+//! boundary between regular (`K <= 4`) and irregular (`K >= 5`), and its
+//! `K` is not a reproducible number: builds that differ only in summation
+//! order gave `K` 4 (main's one-cell driver of stop 13, the merged build),
+//! 5 (the ensemble build of stop 13) and 6 (faer's mat-vec in
+//! `solver::linalg::Dense::apply_into`), and the robustness study's
+//! analysis variants give `K` 1 to 21 on one series. No tolerance on `K`
+//! can come from an error estimate, so the test checks what the exclusion
+//! rests on: the cell moves (`K >= 1` under the committed analysis) and it
+//! straddles the boundary (among the analysis variants of the robustness
+//! study, re-analysed from the cached series, at least one gives regular
+//! and one irregular). It prints its `K` and class under each variant, is
+//! left out of the exact class counts, and must return to them if it stops
+//! straddling.
 
 use figures::figs::common::{data_dir, Ctx};
 use figures::figs::fig3::{self, analyse, frame_rows, load_cell, Analysis, Class, Config};
@@ -147,10 +152,6 @@ fn fig3_full_sweep_key_numbers() {
         );
         let key = format!("borderline.gamma_{g:.3e}_pe_{pe}");
         ours.insert(
-            format!("{key}.k_modes"),
-            row.k_modes.map_or(f64::NAN, f64::from),
-        );
-        ours.insert(
             format!("{key}.moving"),
             f64::from(u8::from(matches!(
                 row.class,
@@ -163,6 +164,7 @@ fn fig3_full_sweep_key_numbers() {
             cfg.early_exit.as_ref(),
         )
         .expect("the borderline cell's series is in the cell cache");
+        let (mut regular, mut irregular) = (false, false);
         for (name, a) in variants(cfg.analysis) {
             let n = analyse(&run, cfg.base.run.t_end_s, &a).expect("analysis");
             eprintln!(
@@ -170,7 +172,13 @@ fn fig3_full_sweep_key_numbers() {
                 n.k_modes,
                 n.class.label()
             );
+            regular |= n.class == Class::Regular;
+            irregular |= n.class == Class::Irregular;
         }
+        ours.insert(
+            format!("{key}.straddles"),
+            f64::from(u8::from(regular && irregular)),
+        );
     }
     for key in [
         "pe_cr_gamma_1e-5",

@@ -23,6 +23,8 @@
 //! even number of crossings would be missed). Otherwise the bracket `[0, b]`
 //! is refined by Illinois regula falsi to `|Δ ln f| ≤ 1e-3`. A linear
 //! estimate beyond `2 ln(f_hi)` is reported as out of range without a run.
+//! An elasticity zero within its own error estimate gives no direction
+//! (its sign is round-off): the parameter is reported `insensitive`.
 //! The claim "resting droplet at γ 1e-5, Pe 6.5" is read as `σ_as < 0` on
 //! the symmetric orbit at Pe 6.5 (the symmetric oscillation is then stable:
 //! the paper's "non-moving"); its root is where `σ_as = 0`, and the
@@ -249,7 +251,7 @@ pub fn find_root(
     target: f64,
     param: Param,
     q0: f64,
-    elasticity: f64,
+    (elasticity, elasticity_error): (f64, f64),
     range: [f64; 2],
 ) -> Root {
     let parts = [part_of(key)];
@@ -289,6 +291,15 @@ pub fn find_root(
         };
     if !x_lin.is_finite() {
         let why = format!("`{key}` does not change with {} at the base", param.name());
+        return done(&mut path, f64::NAN, "insensitive", 0, why);
+    }
+    if elasticity.abs() <= elasticity_error {
+        // Its sign, and so the direction of the search, is round-off.
+        let why = format!(
+            "the elasticity of `{key}` in {} at the base, {elasticity:.2e} ± {elasticity_error:.2e}, \
+             is zero within its error estimate: no direction to search",
+            param.name()
+        );
         return done(&mut path, f64::NAN, "insensitive", 0, why);
     }
     if x_lin > 2.0 * hi || x_lin < 2.0 * lo {
@@ -420,7 +431,7 @@ pub fn roots(
             let e = el
                 .iter()
                 .find(|e| e.param == p && e.key == key)
-                .map_or(f64::NAN, |e| e.elasticity);
+                .map_or((f64::NAN, f64::NAN), |e| (e.elasticity, e.error));
             find_root(src, claim, key, target, p, base.get(key), e, range)
         })
         .collect()
