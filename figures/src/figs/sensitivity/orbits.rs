@@ -18,6 +18,12 @@
 //! the tangent block, [`solver::orbit::period_map`]), corrected after every
 //! step by Broyden's second rank-one update of the inverse (so the
 //! iteration needs plain period maps only and converges superlinearly); it
+//! An antisymmetric orbit closes the reflected half-period map `R Φ_{T/2}`
+//! instead (`n/2` steps, `R` the reflection x → L − x, as in
+//! `solver::orbit::shooting`: its discrete orbit is the same, since the
+//! step commutes with `R` and `(R Φ_{T/2})² = Φ_T`), with half the steps of
+//! every plain map and of the tangent block; its observables are still
+//! taken from one full period. The Jacobian
 //! is re-assembled at the current iterate only after three steps in a row
 //! that contract the residual by less than [`REFRESH_RATE`]. A few-percent
 //! change of a parameter costs a few plain period maps. Converged when
@@ -40,7 +46,7 @@ use solver::linalg::{Dense, Lu};
 use solver::model::{Model, Workspace};
 use solver::orbit::period_map::FlowMap;
 use solver::orbit::symmetrise;
-use solver::orbit::symmetry::Basis;
+use solver::orbit::symmetry::{reflect, Basis};
 use solver::scheme::tableau::ars443;
 
 /// Period maps spent so far (process-wide, for cost reports):
@@ -145,8 +151,11 @@ fn hss(model: &Model) -> Vec<f64> {
     xc
 }
 
-/// `Φ_T(x)`, with the block `M · block` when `block` is given (column-major
-/// `2N × m`), and the states after every step when `trace`.
+/// The map closed by an orbit: `Φ_T(x)` (`steps` steps of `T/steps`), or
+/// with `half` the reflected half-period map `R Φ_{T/2}(x)` (`steps/2` of
+/// them, `steps` even) of an antisymmetric orbit; with the block `DP ·
+/// block` when `block` is given (column-major `2N × m`), and the states
+/// after every step when `trace`.
 fn map_of(
     map: &mut FlowMap,
     x: &[f64],
@@ -154,21 +163,41 @@ fn map_of(
     steps: usize,
     block: Option<(&mut [f64], usize)>,
     trace: bool,
+    half: bool,
 ) -> solver::Result<(Vec<f64>, Vec<Vec<f64>>)> {
     // A symmetrised state has u(0) = -u(L) exactly.
     count(x[0] == -x[x.len() / 2 - 1], block.is_some());
     let mut end = x.to_vec();
     let mut states = Vec::new();
     let h = period / steps as f64;
-    map.advance(&mut end, h, steps, block, |_, s| {
-        if trace {
-            states.push(s.to_vec());
+    let n2 = x.len();
+    let taken = if half { steps / 2 } else { steps };
+    let mut block = block;
+    map.advance(
+        &mut end,
+        h,
+        taken,
+        block.as_mut().map(|(b, m)| (&mut **b, *m)),
+        |_, s| {
+            if trace {
+                states.push(s.to_vec());
+            }
+        },
+    )?;
+    if half {
+        end = reflect(&end);
+        if let Some((b, _)) = block {
+            for col in b.chunks_exact_mut(n2) {
+                let r = reflect(col);
+                col.copy_from_slice(&r);
+            }
         }
-    })?;
+    }
     Ok((end, states))
 }
 
-/// `Q_Wᵀ M Q_W` bordered by `Q_Wᵀ F(Φ_T(x))` and `f0ᵀ`, factorised.
+/// `Q_Wᵀ DP Q_W` bordered by `∂P/∂T = Q_Wᵀ F(P(x))` (times ½ for the
+/// half-period map: `R F = F R`) and `f0ᵀ`, factorised; `P` as in [`map_of`].
 fn bordered(
     map: &mut FlowMap,
     basis: &Basis,
@@ -176,13 +205,19 @@ fn bordered(
     period: f64,
     steps: usize,
     f0: &[f64],
+    half: bool,
 ) -> solver::Result<Lu> {
     let n2 = x.len();
     let cols: Vec<&Vec<f64>> = basis.sym.iter().chain(&basis.anti).collect();
     let m = cols.len();
     let mut block: Vec<f64> = cols.iter().flat_map(|c| c.iter().copied()).collect();
-    let (end, _) = map_of(map, x, period, steps, Some((&mut block, m)), false)?;
-    let f_end = basis.w_coords(&map.rhs(&end)?);
+    let (end, _) = map_of(map, x, period, steps, Some((&mut block, m)), false, half)?;
+    let scale = if half { 0.5 } else { 1.0 };
+    let f_end: Vec<f64> = basis
+        .w_coords(&map.rhs(&end)?)
+        .iter()
+        .map(|v| v * scale)
+        .collect();
     let mut a = Dense::zeros(m + 1, m + 1);
     for j in 0..m {
         let mj = &block[j * n2..(j + 1) * n2];
@@ -207,7 +242,7 @@ pub fn antisymmetric_multiplier(
     let n2 = x.len();
     let m = basis.anti.len();
     let mut block: Vec<f64> = basis.anti.iter().flat_map(|c| c.iter().copied()).collect();
-    map_of(map, x, period, steps, Some((&mut block, m)), false)?;
+    map_of(map, x, period, steps, Some((&mut block, m)), false, false)?;
     let mut a = Dense::zeros(m, m);
     for j in 0..m {
         let mj = &block[j * n2..(j + 1) * n2];
@@ -247,13 +282,26 @@ impl Tracker {
         base: Point,
         steps: usize,
     ) -> solver::Result<Tracker> {
+        if !symmetric && steps % 2 != 0 {
+            return Err(solver::Error::Invalid(format!(
+                "sensitivity: the half-period map needs an even number of steps, got {steps}"
+            )));
+        }
         let basis = Basis::new(model);
         let mut map = FlowMap::new(model, ars443())?;
         let xc = hss(model);
         let dev: Vec<f64> = base.x.iter().zip(&xc).map(|(a, b)| a - b).collect();
         let y0 = basis.w_coords(&dev);
         let f0 = basis.w_coords(&map.rhs(&base.x)?);
-        let lu = bordered(&mut map, &basis, &base.x, base.period_s, steps, &f0)?;
+        let lu = bordered(
+            &mut map,
+            &basis,
+            &base.x,
+            base.period_s,
+            steps,
+            &f0,
+            !symmetric,
+        )?;
         Ok(Tracker {
             symmetric,
             steps,
@@ -297,7 +345,15 @@ impl Tracker {
             if self.symmetric {
                 symmetrise(&mut x);
             }
-            let (end, _) = map_of(&mut map, &x, period, self.steps, None, false)?;
+            let (end, _) = map_of(
+                &mut map,
+                &x,
+                period,
+                self.steps,
+                None,
+                false,
+                !self.symmetric,
+            )?;
             plain += 1;
             let diff: Vec<f64> = end.iter().zip(&x).map(|(a, b)| a - b).collect();
             let mut r = basis.w_coords(&diff);
@@ -330,7 +386,13 @@ impl Tracker {
                     break;
                 }
                 own_lu = Some(bordered(
-                    &mut map, &basis, &x, period, self.steps, &self.f0,
+                    &mut map,
+                    &basis,
+                    &x,
+                    period,
+                    self.steps,
+                    &self.f0,
+                    !self.symmetric,
                 )?);
                 tangent += 1;
                 pairs.clear();
@@ -388,7 +450,7 @@ impl Tracker {
         growth: bool,
         maps: (usize, usize),
     ) -> solver::Result<Numbers> {
-        let (_, states) = map_of(map, &x, period, self.steps, None, true)?;
+        let (_, states) = map_of(map, &x, period, self.steps, None, true, false)?;
         let n = model.n();
         let mut ws = Workspace::new(n);
         let (mut fu, mut fc) = (vec![0.0; n], vec![0.0; n]);
