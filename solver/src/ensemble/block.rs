@@ -102,7 +102,8 @@ impl BlockModel {
     /// entry, its bottom `N` rows are overwritten with `T(c)`. `c` is the
     /// stage regulator (`N × B`). Writes `du` (µm/s) and `dc` (1/s), the
     /// flux `J` of each column into `flux` (µm/s; `U(0) = J` because `w`
-    /// vanishes at the ends), and uses `w`, `wc` as scratch. A column with
+    /// vanishes at the ends), and uses `w`, `wc` as scratch (`w` ends
+    /// without the `- γ J G1` term, which is applied on the fly). A column with
     /// `c <= -1` or a NaN gets its failure recorded in `failed` (if it has
     /// none yet) and `T = T_0` in place of the singular value, so it stays
     /// finite and never touches the other columns (each output column of a
@@ -122,20 +123,25 @@ impl BlockModel {
     ) {
         let n = self.n;
         let b = c.ncols();
+        let t0 = self.t0;
         for col in 0..b {
             let xi = self.xi[col];
             let cc = c.col_as_slice(col);
             let tcol = &mut stack.col_as_slice_mut(col)[n..];
-            let mut bad = None;
+            // Branch-free (vectorises): `!(c > -1)` is `c <= -1 or NaN`.
+            let mut all_ok = true;
             for (t, &cj) in tcol.iter_mut().zip(cc) {
-                if cj.is_nan() || cj <= -1.0 {
-                    bad.get_or_insert(cj);
-                    *t = self.t0;
-                } else {
-                    *t = self.t0 - xi * cj / (1.0 + cj);
-                }
+                let ok = cj > -1.0;
+                all_ok &= ok;
+                let v = t0 - xi * cj / (1.0 + cj);
+                *t = if ok { v } else { t0 };
             }
-            if let (Some(cj), None) = (bad, &failed[col]) {
+            if !all_ok && failed[col].is_none() {
+                let cj = cc
+                    .iter()
+                    .copied()
+                    .find(|&v| v.is_nan() || v <= -1.0)
+                    .unwrap_or(f64::NAN);
                 failed[col] = Some(ColumnFailure {
                     t_s,
                     cause: format!("c = {cj} <= -1 (or NaN), where T(c) is singular"),
@@ -152,22 +158,29 @@ impl BlockModel {
         );
         let rf = self.rho_f;
         for col in 0..b {
-            let wcol = w.col_as_slice_mut(col);
+            let wcol = w.col_as_slice(col);
             let mean: f64 = wcol.iter().zip(&self.q_over_l).map(|(a, q)| a * q).sum();
             let j = rf * mean / self.flux_denominator;
             let gj = self.gamma * j;
-            if gj != 0.0 {
-                for (wi, gi) in wcol.iter_mut().zip(&self.g_one) {
-                    *wi -= gj * gi;
-                }
-            }
             flux[col] = j;
-            for (d, &wi) in du.col_as_slice_mut(col).iter_mut().zip(wcol.iter()) {
-                *d = j - rf * wi;
-            }
+            // One pass: w - γ J G1 (not stored), du, w∘c.
             let cc = c.col_as_slice(col);
-            for ((x, &wi), &ci) in wc.col_as_slice_mut(col).iter_mut().zip(wcol.iter()).zip(cc) {
-                *x = wi * ci;
+            let (dcol, xcol) = (du.col_as_slice_mut(col), wc.col_as_slice_mut(col));
+            let it = dcol
+                .iter_mut()
+                .zip(xcol.iter_mut())
+                .zip(wcol.iter().zip(cc));
+            if gj != 0.0 {
+                for (((d, x), (&wi, &ci)), &gi) in it.zip(&self.g_one) {
+                    let wi = wi - gj * gi;
+                    *d = j - rf * wi;
+                    *x = wi * ci;
+                }
+            } else {
+                for ((d, x), (&wi, &ci)) in it {
+                    *d = j - rf * wi;
+                    *x = wi * ci;
+                }
             }
         }
         matmul(

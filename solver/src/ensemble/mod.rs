@@ -12,6 +12,7 @@
 
 pub mod block;
 pub mod cycle;
+pub mod kernel;
 pub mod run;
 pub mod stepper;
 

@@ -154,35 +154,72 @@ impl BlockStepper {
         let b = u.ncols();
         let stiffly = self.tableau.stiffly_accurate();
         for i in 0..s {
-            // Stage right-hand sides from the earlier stages.
-            copy_top(&mut self.stack, u, n);
-            self.rhs_c.copy_from(&*c);
+            // Stage right-hand sides from the earlier stages, one pass for
+            // the copy and the first term, then one a term; per element the
+            // same sums in the same order as `u + Σ_j h aE_ij kE_j` and
+            // `c + Σ_j (h aE_ij kE_j + h aI_ij kI_j) [- c_0]`.
+            let (mut tu, mut tc) = ([(0.0, 0usize); 8], [(0.0, 0usize, false); 16]);
+            let (mut nu, mut nc) = (0, 0);
             for j in 0..i {
                 let (ae, ai) = (self.tableau.aej(i, j), self.tableau.aij(i, j));
-                for col in 0..b {
-                    let su = &mut self.stack.col_as_slice_mut(col)[..n];
-                    let rc = self.rhs_c.col_as_slice_mut(col);
-                    if ae != 0.0 {
-                        let f = h * ae;
-                        axpy(su, f, self.ke_u[j].col_as_slice(col));
-                        axpy(rc, f, self.ke_c[j].col_as_slice(col));
-                    }
-                    if ai != 0.0 {
-                        axpy(rc, h * ai, self.ki_c[j].col_as_slice(col));
-                    }
+                if ae != 0.0 {
+                    tu[nu] = (h * ae, j);
+                    nu += 1;
+                    tc[nc] = (h * ae, j, false);
+                    nc += 1;
+                }
+                if ai != 0.0 {
+                    tc[nc] = (h * ai, j, true);
+                    nc += 1;
                 }
             }
             let aii = self.tableau.aij(i, i);
-            if let Some(inv) = &self.inverses[i] {
-                // Solve on the deviation from c_0 (the inverse maps constants
-                // to themselves): round-off scales with the perturbation.
-                let c0 = self.c0;
-                for col in 0..b {
-                    self.rhs_c
-                        .col_as_slice_mut(col)
-                        .iter_mut()
-                        .for_each(|v| *v -= c0);
+            let inv = self.inverses[i].as_ref();
+            // The solve works on the deviation from c_0 (the inverse maps
+            // constants to themselves): round-off scales with the perturbation.
+            let shift = if inv.is_some() { self.c0 } else { 0.0 };
+            for col in 0..b {
+                let su = &mut self.stack.col_as_slice_mut(col)[..n];
+                let uc = u.col_as_slice(col);
+                match tu[..nu].split_first() {
+                    None => su.copy_from_slice(uc),
+                    Some((&(f, j), rest)) => {
+                        axpy_into(su, uc, f, self.ke_u[j].col_as_slice(col));
+                        for &(f, j) in rest {
+                            axpy(su, f, self.ke_u[j].col_as_slice(col));
+                        }
+                    }
                 }
+                let rc = self.rhs_c.col_as_slice_mut(col);
+                let cc = c.col_as_slice(col);
+                let src = |&(f, j, imp): &(f64, usize, bool)| {
+                    let m = if imp { &self.ki_c[j] } else { &self.ke_c[j] };
+                    (f, m.col_as_slice(col))
+                };
+                match nc {
+                    0 => rc.iter_mut().zip(cc).for_each(|(r, &v)| *r = v - shift),
+                    1 => {
+                        let (f, x) = src(&tc[0]);
+                        for ((r, &v), &xi) in rc.iter_mut().zip(cc).zip(x) {
+                            *r = (v + f * xi) - shift;
+                        }
+                    }
+                    _ => {
+                        let (f, x) = src(&tc[0]);
+                        axpy_into(rc, cc, f, x);
+                        for t in &tc[1..nc - 1] {
+                            let (f, x) = src(t);
+                            axpy(rc, f, x);
+                        }
+                        let (f, x) = src(&tc[nc - 1]);
+                        for (r, &xi) in rc.iter_mut().zip(x) {
+                            *r = (*r + f * xi) - shift;
+                        }
+                    }
+                }
+            }
+            if let Some(inv) = inv {
+                let c0 = self.c0;
                 matmul(
                     self.stage_c.as_mut(),
                     Accum::Replace,
@@ -199,14 +236,17 @@ impl BlockStepper {
                     if used {
                         // Both hold deviations from c_0 here.
                         let ki = self.ki_c[i].col_as_slice_mut(col);
-                        for ((k, &y), &r) in ki.iter_mut().zip(sc.iter()).zip(rc) {
-                            *k = (y - r) * f;
+                        for ((k, y), &r) in ki.iter_mut().zip(sc.iter_mut()).zip(rc) {
+                            *k = (*y - r) * f;
+                            *y += c0;
                         }
+                    } else {
+                        sc.iter_mut().for_each(|v| *v += c0);
                     }
-                    sc.iter_mut().for_each(|v| *v += c0);
                 }
             } else {
-                self.stage_c.copy_from(&self.rhs_c);
+                // Every element of `rhs_c` is rewritten at the next stage.
+                std::mem::swap(&mut self.stage_c, &mut self.rhs_c);
                 if self.ki_used[i] {
                     let c0 = self.c0;
                     for col in 0..b {
@@ -251,7 +291,8 @@ impl BlockStepper {
                 u.col_as_slice_mut(col)
                     .copy_from_slice(&self.stack.col_as_slice(col)[..n]);
             }
-            c.copy_from(&self.stage_c);
+            // Every element of `stage_c` is rewritten at the next step.
+            std::mem::swap(c, &mut self.stage_c);
         } else {
             for j in 0..s {
                 let (be, bi) = (h * self.tableau.be[j], h * self.tableau.bi[j]);
@@ -266,6 +307,13 @@ impl BlockStepper {
                 }
             }
         }
+    }
+}
+
+/// `y := z + a x`.
+fn axpy_into(y: &mut [f64], z: &[f64], a: f64, x: &[f64]) {
+    for ((yi, &zi), &xi) in y.iter_mut().zip(z).zip(x) {
+        *yi = zi + a * xi;
     }
 }
 
