@@ -109,6 +109,7 @@ impl BlockModel {
     /// finite and never touches the other columns (each output column of a
     /// product depends on its own input column only).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub fn explicit_rhs(
         &self,
         stack: &mut Mat<f64>,

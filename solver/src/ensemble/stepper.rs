@@ -140,7 +140,44 @@ impl BlockStepper {
     /// Advance `(u, c)` (`N × B`, µm and dimensionless) from `t_s` by one
     /// step; failures of columns are recorded in `failed` (their values
     /// are then meaningless but finite where possible, and isolated).
+    ///
+    /// The element-wise loops are compiled twice, for AVX2 (chosen at run
+    /// time) and for the baseline; both do the same IEEE operations in the
+    /// same order (no FMA contraction), so the bytes are the same either way.
     pub fn step(
+        &mut self,
+        ops: &BlockModel,
+        u: &mut Mat<f64>,
+        c: &mut Mat<f64>,
+        failed: &mut [Option<ColumnFailure>],
+        t_s: f64,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the feature is present.
+                unsafe { self.step_avx2(ops, u, c, failed, t_s) };
+                return;
+            }
+        }
+        self.step_impl(ops, u, c, failed, t_s);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn step_avx2(
+        &mut self,
+        ops: &BlockModel,
+        u: &mut Mat<f64>,
+        c: &mut Mat<f64>,
+        failed: &mut [Option<ColumnFailure>],
+        t_s: f64,
+    ) {
+        self.step_impl(ops, u, c, failed, t_s);
+    }
+
+    #[inline(always)]
+    fn step_impl(
         &mut self,
         ops: &BlockModel,
         u: &mut Mat<f64>,
@@ -311,6 +348,7 @@ impl BlockStepper {
 }
 
 /// `y := z + a x`.
+#[inline(always)]
 fn axpy_into(y: &mut [f64], z: &[f64], a: f64, x: &[f64]) {
     for ((yi, &zi), &xi) in y.iter_mut().zip(z).zip(x) {
         *yi = zi + a * xi;
@@ -318,6 +356,7 @@ fn axpy_into(y: &mut [f64], z: &[f64], a: f64, x: &[f64]) {
 }
 
 /// `y += a x`.
+#[inline(always)]
 fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     for (yi, &xi) in y.iter_mut().zip(x) {
         *yi += a * xi;
