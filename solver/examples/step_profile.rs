@@ -18,7 +18,6 @@
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, Par};
 use solver::ensemble::block::BlockModel;
-use solver::ensemble::kernel::Operator;
 use solver::ensemble::stepper::{block_of, BlockStepper};
 use solver::scheme::imex_tableau;
 use solver::{Model, Scene};
@@ -159,15 +158,12 @@ fn main() {
                     Par::Seq,
                 )
             });
-            let (h2, h1) = (Operator::new(&a2), Operator::new(&a1));
-            let hand2n = min_us(5, iters, || h2.apply(&mut y, &x2));
-            let handn = min_us(5, iters, || h1.apply(&mut y, &x1));
             let products = 4.0 * mm2n + 8.0 * mmn;
             let elementwise = 4.0 * (rhs - mm2n - mmn);
             let rest = step - 4.0 * rhs - 4.0 * mmn;
             let flop = 2.0 * (4.0 * 2.0 + 8.0) * (n * n * b) as f64;
             println!(
-                "{n:<3} {b:<3} {step:8.2} {:8.2}  {products:8.2}  {elementwise:8.2}  {rest:8.2}   mm2n {mm2n:.3} mmn {mmn:.3} | hand kernel {hand2n:.3} {handn:.3}   {:.1}",
+                "{n:<3} {b:<3} {step:8.2} {:8.2}  {products:8.2}  {elementwise:8.2}  {rest:8.2}   mm2n {mm2n:.3} mmn {mmn:.3}   {:.1}",
                 step / b as f64,
                 flop / products * 1e-3
             );

@@ -12,7 +12,6 @@
 
 pub mod block;
 pub mod cycle;
-pub mod kernel;
 pub mod run;
 pub mod stepper;
 
