@@ -2,7 +2,7 @@
 //! block step against its parts, per cell, for `N` 48 / 64 and `B` 1 … 32.
 //!
 //! ```sh
-//! nice cargo run --release --example step_profile   # or target/debug (opt-level 3)
+//! nice cargo run --example step_profile -p porodrop-solver   # the one dev profile (opt-level 3)
 //! ```
 //!
 //! Columns: `step` = one `BlockStepper::step`; `rhs` = one
@@ -35,6 +35,43 @@ fn min_us(reps: usize, iters: usize, mut f: impl FnMut()) -> f64 {
     best
 }
 
+/// The block of `b` cells at `N = n`, γ 1e-5, Pe 6 … 9.5 across the
+/// columns (the base scene's Pe set to `pe` when given), from the default
+/// initial state, with an ars443 stepper at `dt` (s).
+type Setup = (
+    BlockModel,
+    BlockStepper,
+    Mat<f64>,
+    Mat<f64>,
+    Vec<Option<solver::ensemble::block::ColumnFailure>>,
+);
+
+fn setup(n: usize, b: usize, dt: f64, pe: Option<f64>) -> Setup {
+    let mut sc = Scene::from_toml("").expect("default scene");
+    sc.params.n = n;
+    sc.params.gamma = 1e-5;
+    if let Some(pe) = pe {
+        sc.params.pe = pe;
+    }
+    let model = Model::new(sc.params.clone()).expect("model");
+    let init = sc.initial.state(&model);
+    let pes: Vec<f64> = (0..b)
+        .map(|k| 6.0 + 3.5 * k as f64 / b.max(2) as f64)
+        .collect();
+    let ops = BlockModel::new(&model, &pes);
+    let tab = imex_tableau("ars443")
+        .expect("registered")
+        .expect("tableau");
+    let st = BlockStepper::new(&model, tab, dt, b).expect("stepper");
+    (
+        ops,
+        st,
+        block_of(&init.u_um, b),
+        block_of(&init.c, b),
+        vec![None; b],
+    )
+}
+
 fn main() {
     let a: Vec<usize> = std::env::args()
         .skip(1)
@@ -43,22 +80,7 @@ fn main() {
     if let [n, b, steps] = a[..] {
         // `step_profile N B STEPS`: only the step loop (for `perf record`).
         let dt = if n <= 48 { 0.1 } else { 0.05 };
-        let mut sc = Scene::from_toml("").expect("default scene");
-        sc.params.n = n;
-        sc.params.gamma = 1e-5;
-        let model = Model::new(sc.params.clone()).expect("model");
-        let init = sc.initial.state(&model);
-        let pes: Vec<f64> = (0..b)
-            .map(|k| 6.0 + 3.5 * k as f64 / b.max(2) as f64)
-            .collect();
-        let ops = BlockModel::new(&model, &pes);
-        let tab = imex_tableau("ars443")
-            .expect("registered")
-            .expect("tableau");
-        let mut st = BlockStepper::new(&model, tab, dt, b).expect("stepper");
-        let mut u = block_of(&init.u_um, b);
-        let mut c = block_of(&init.c, b);
-        let mut failed = vec![None; b];
+        let (ops, mut st, mut u, mut c, mut failed) = setup(n, b, dt, None);
         let t = Instant::now();
         for k in 0..steps {
             st.step(&ops, &mut u, &mut c, &mut failed, k as f64 * dt);
@@ -82,23 +104,7 @@ fn main() {
     println!("N   B   step_us  per_cell  products  elementwise  rest   (µs per step, whole block)  GFLOP/s(products)");
     for (n, dt) in [(48usize, 0.1), (64, 0.05)] {
         for b in [1usize, 8, 16, 32] {
-            let mut sc = Scene::from_toml("").expect("default scene");
-            sc.params.n = n;
-            sc.params.gamma = 1e-5;
-            sc.params.pe = 8.0;
-            let model = Model::new(sc.params.clone()).expect("model");
-            let init = sc.initial.state(&model);
-            let pes: Vec<f64> = (0..b)
-                .map(|k| 6.0 + 3.5 * k as f64 / b.max(2) as f64)
-                .collect();
-            let ops = BlockModel::new(&model, &pes);
-            let tab = imex_tableau("ars443")
-                .expect("registered")
-                .expect("tableau");
-            let mut st = BlockStepper::new(&model, tab, dt, b).expect("stepper");
-            let mut u = block_of(&init.u_um, b);
-            let mut c = block_of(&init.c, b);
-            let mut failed = vec![None; b];
+            let (ops, mut st, mut u, mut c, mut failed) = setup(n, b, dt, Some(8.0));
             let iters = (20000 / b).max(200);
             // Warm up into a moving state first.
             for k in 0..200 {
