@@ -13,6 +13,8 @@
 //!   iteration with a few tangent columns, with residual error estimates;
 //! - [`picard`] — [`solve_leading`]: orbit plus leading multipliers from a
 //!   good guess by Newton–Picard on that subspace (no `2N`-column tangent);
+//! - [`step_control`] — its admissible, backtracked steps and the
+//!   round-off floor of its residual;
 //! - [`guess`] — starting guesses from a simulated approach to the orbit;
 //! - [`continuation`] — a branch in Pe from its Hopf point (the Hopf
 //!   eigenvector and period `2π/ω`) with step control and detection of
@@ -31,6 +33,7 @@ pub mod leading;
 pub mod period_map;
 pub mod picard;
 pub mod shooting;
+pub mod step_control;
 pub mod symmetry;
 
 use crate::error::{Error, Result};

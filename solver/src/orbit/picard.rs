@@ -29,6 +29,10 @@
 use super::leading::{pass, ritz_step, Leading, LeadingOptions, Ritz, Subspace};
 use super::period_map::FlowMap;
 use super::shooting::{hss_origin, norm, state_at, steps_for, ShootingOptions};
+use super::step_control::{
+    floor_estimate, stalled, to_boundary, trial_residual, ARMIJO, FLOOR_CEILING, FLOOR_FACTOR,
+    MAX_HALVINGS,
+};
 use super::symmetry::Basis;
 use super::{symmetrise, Branch};
 use crate::error::{Error, Result};
@@ -59,6 +63,15 @@ pub struct LeadingOrbit {
     pub x0: Vec<f64>,
     /// The final subspace: a start for a neighbouring orbit.
     pub subspace: Subspace,
+    /// `Some(estimate)` where the residual stalled above the tolerance and
+    /// was accepted at its round-off floor ([`super::step_control`]): the
+    /// estimated floor of the relative residual.
+    pub floor: Option<f64>,
+    /// Steps shortened to stay admissible (`c > -1`, fraction to boundary).
+    pub scaled_steps: usize,
+    /// Halvings of steps that did not decrease the residual or left the
+    /// admissible states.
+    pub halvings: usize,
 }
 
 impl LeadingOrbit {
@@ -110,14 +123,18 @@ pub fn solve_leading(
         }
     };
     let cap = opts.max_iterations + lopts.max_passes;
+    let mut ctl = Control::default();
+    let mut history: Vec<f64> = Vec::new();
     let mut last_res = f64::INFINITY;
     for it in 1..=cap {
         let x = state_at(&basis, &xc, &y);
         let (end, z) = pass(&mut map, &basis, &x, period, steps, kind, &sub)?;
         let diff: Vec<f64> = end.iter().zip(&x).map(|(a, b)| a - b).collect();
         let r = basis.w_coords(&diff);
-        let res = norm(&r) / norm(&y).max(f64::MIN_POSITIVE);
+        let y_norm = norm(&y);
+        let res = norm(&r) / y_norm.max(f64::MIN_POSITIVE);
         last_res = res;
+        history.push(res);
         let f_ref = basis.w_coords(&map.rhs(&x)?);
         let newton = res > opts.tol;
         let step = if newton {
@@ -141,45 +158,107 @@ pub fn solve_leading(
                 l.0, l.1
             );
         }
-        match step {
-            None if ok => {
-                return Ok(LeadingOrbit {
-                    branch,
-                    period_s: period,
-                    steps,
-                    dt_s: period / steps as f64,
-                    residual: res,
+        let period_now = period;
+        let done = |floor: Option<f64>, ritz: Vec<Ritz>, sub: Subspace, ctl: &Control| {
+            Ok(LeadingOrbit {
+                branch,
+                period_s: period_now,
+                steps,
+                dt_s: period_now / steps as f64,
+                residual: res,
+                passes: it,
+                leading: Leading {
+                    ritz,
                     passes: it,
-                    leading: Leading {
-                        ritz,
-                        passes: it,
-                        columns: sub.len(),
-                        converged: true,
-                    },
-                    x0: x,
-                    subspace: sub,
-                });
+                    columns: sub.len(),
+                    converged: true,
+                },
+                x0: x.clone(),
+                subspace: sub,
+                floor,
+                scaled_steps: ctl.scaled,
+                halvings: ctl.halvings,
+            })
+        };
+        let Some((dy, dt)) = step else {
+            if ok {
+                return done(None, ritz, sub, &ctl);
             }
-            None => {}
-            Some((dy, dt)) => {
-                let damp = if dt.abs() > 0.2 * period {
-                    0.2 * period / dt.abs()
-                } else {
-                    1.0
-                };
-                y.iter_mut().zip(&dy).for_each(|(a, d)| *a += damp * d);
-                period += damp * dt;
-                if !(period.is_finite() && period > 0.0) {
-                    return Err(Error::Invalid(format!(
-                        "Newton-Picard diverged: period {period} s after {it} passes"
-                    )));
+            continue;
+        };
+        // The round-off floor (step_control): only where the residual stalls.
+        let at_floor = |map: &mut FlowMap| -> Result<Option<f64>> {
+            if !ok || res > FLOOR_CEILING * opts.tol {
+                return Ok(None);
+            }
+            let floor = floor_estimate(map, &basis, &x, period_now, steps, kind, y_norm)?;
+            Ok((res <= FLOOR_FACTOR * floor).then_some(floor))
+        };
+        if stalled(&history) {
+            if let Some(floor) = at_floor(&mut map)? {
+                return done(Some(floor), ritz, sub, &ctl);
+            }
+        }
+        // The step: period change at most 0.2 T, admissible, backtracked.
+        let x_full = state_at(
+            &basis,
+            &xc,
+            &y.iter().zip(&dy).map(|(a, d)| a + d).collect::<Vec<_>>(),
+        );
+        let dx: Vec<f64> = x_full.iter().zip(&x).map(|(a, b)| a - b).collect();
+        let damp = if dt.abs() > 0.2 * period {
+            0.2 * period / dt.abs()
+        } else {
+            1.0
+        };
+        let adm = to_boundary(&x, &dx, n);
+        if adm < damp {
+            ctl.scaled += 1;
+        }
+        let mut alpha = damp.min(adm);
+        let mut accepted = false;
+        let mut left = 0;
+        for h in 0..=MAX_HALVINGS {
+            if h > 0 {
+                alpha *= 0.5;
+                ctl.halvings += 1;
+            }
+            let t_new = period + alpha * dt;
+            if !(t_new.is_finite() && t_new > 0.0) {
+                continue;
+            }
+            let xt: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a + alpha * d).collect();
+            let yt: Vec<f64> = y.iter().zip(&dy).map(|(a, d)| a + alpha * d).collect();
+            match trial_residual(&mut map, &basis, &xt, t_new, steps, kind, norm(&yt))? {
+                Some(rt) if rt <= (1.0 - ARMIJO * alpha) * res => {
+                    y = yt;
+                    period = t_new;
+                    accepted = true;
+                    break;
                 }
+                Some(_) => {}
+                None => left += 1,
             }
+        }
+        if !accepted {
+            if let Some(floor) = at_floor(&mut map)? {
+                return done(Some(floor), ritz, sub, &ctl);
+            }
+            return Err(Error::Invalid(format!(
+                "Newton-Picard step does not decrease the residual {res:.2e} in {MAX_HALVINGS} halvings ({left} of the trial points left the admissible states c > -1) after {it} passes"
+            )));
         }
     }
     Err(Error::Invalid(format!(
         "Newton-Picard did not converge in {cap} passes (last residual {last_res:.2e})"
     )))
+}
+
+/// Counts of the step control of one solve.
+#[derive(Default)]
+struct Control {
+    scaled: usize,
+    halvings: usize,
 }
 
 /// The Newton–Picard correction `(Δy, δT)` (module docs).

@@ -126,6 +126,19 @@ pub struct ClassOrbit {
     pub residual: Option<f64>,
     /// Map passes (with `k` tangent columns) of the final Newton–Picard.
     pub passes: Option<usize>,
+    /// The estimated round-off floor of the residual where the orbit was
+    /// accepted at it (the residual stalled above `tol`:
+    /// `solver::orbit::step_control`); `None` when the residual met `tol`.
+    #[serde(default)]
+    pub residual_floor: Option<f64>,
+    /// Newton–Picard steps of the final solve shortened to stay admissible
+    /// (`c > -1`).
+    #[serde(default)]
+    pub scaled_steps: Option<usize>,
+    /// Step halvings of the final solve (no residual decrease, or the map
+    /// left the admissible states).
+    #[serde(default)]
+    pub halvings: Option<usize>,
     /// Steps per period of the orbit's map (not in the Parquet file).
     #[serde(default)]
     pub steps: Option<usize>,
@@ -152,6 +165,9 @@ impl ClassOrbit {
             c_amplitude: None,
             residual: None,
             passes: None,
+            residual_floor: None,
+            scaled_steps: None,
+            halvings: None,
             steps: None,
             x0: None,
         }
@@ -229,6 +245,47 @@ struct Prev {
     x0: Vec<f64>,
     period_s: f64,
     subspace: Subspace,
+    /// Non-trivial leading Ritz multipliers with `|μ| > 1` (of the `k` per class).
+    unstable: usize,
+    /// Largest non-trivial `ln|μ|`.
+    ln_mu_max: f64,
+}
+
+impl Prev {
+    fn of(cell: &RowCell, o: LeadingOrbit) -> Self {
+        let nontrivial = || {
+            o.leading
+                .ritz
+                .iter()
+                .filter(|r| r.multiplier.trivial.is_none())
+        };
+        let unstable = nontrivial().filter(|r| r.multiplier.modulus > 1.0).count();
+        let ln_mu_max = nontrivial()
+            .map(|r| r.multiplier.modulus.ln())
+            .fold(f64::NEG_INFINITY, f64::max);
+        Prev {
+            pe: cell.pe,
+            n: cell.n,
+            x0: o.x0,
+            period_s: o.period_s,
+            subspace: o.subspace,
+            unstable,
+            ln_mu_max,
+        }
+    }
+
+    /// Why single shooting from here is hard: the map's perturbations grow
+    /// by `|μ_max| = e^{λT}` per period along the unstable directions.
+    fn conditioning(&self) -> String {
+        format!(
+            "nearest orbit found (Pe {}, N {}): {} unstable leading multipliers, ln|μ_max| = {:.3} (single shooting amplifies errors by |μ_max| = {:.3e} per period)",
+            self.pe,
+            self.n,
+            self.unstable,
+            self.ln_mu_max,
+            self.ln_mu_max.exp()
+        )
+    }
 }
 
 /// One period from `x0`: mean `|∂t X(0, t)|` (total variation of `u(0, t_k)`
@@ -292,6 +349,9 @@ fn found(model: &Model, lo: &LeadingOrbit, seed: &str, nw: &Newton) -> ClassOrbi
         c_amplitude: None,
         residual: Some(lo.residual),
         passes: Some(lo.passes),
+        residual_floor: lo.floor,
+        scaled_steps: Some(lo.scaled_steps),
+        halvings: Some(lo.halvings),
         steps: Some(lo.steps),
         x0: Some(lo.x0.clone()),
     };
@@ -345,16 +405,56 @@ fn regrid(from: &Model, to: &Model, x: &[f64]) -> Vec<f64> {
     out
 }
 
+/// What one cell's solve works from (one struct for the guesses below).
+struct CellCtx<'a> {
+    /// Friction of the row (kg/s).
+    gamma: f64,
+    branch: Branch,
+    cell: &'a RowCell,
+    /// The paper's model at the cell.
+    model: &'a Model,
+    /// The last orbits found along the row (at most two).
+    chain: &'a [Prev],
+    nw: &'a Newton,
+}
+
+impl CellCtx<'_> {
+    /// Newton–Picard at the cell from `(x, t)`.
+    fn solve(
+        &self,
+        x: &[f64],
+        t: f64,
+        start: Option<Subspace>,
+    ) -> Result<LeadingOrbit, solver::Error> {
+        self.solve_at(self.model, x, t, start)
+    }
+
+    /// Newton–Picard for `model` (the cell's step and settings) from `(x, t)`.
+    fn solve_at(
+        &self,
+        model: &Model,
+        x: &[f64],
+        t: f64,
+        start: Option<Subspace>,
+    ) -> Result<LeadingOrbit, solver::Error> {
+        solve_leading(
+            model,
+            self.branch,
+            x,
+            t,
+            &self.nw.shooting(self.cell.dt_s),
+            &self.nw.leading(),
+            start,
+        )
+    }
+}
+
 /// A Newton guess: state, period (s), subspace start, how it was made.
 type Guess = (Vec<f64>, f64, Option<Subspace>, &'static str);
 
 /// The guesses for `cell` from the chain, best first.
-fn chain_guesses(
-    gamma: f64,
-    cell: &RowCell,
-    model: &Model,
-    prev: &[Prev],
-) -> Result<Vec<Guess>, solver::Error> {
+fn chain_guesses(cx: &CellCtx) -> Result<Vec<Guess>, solver::Error> {
+    let (gamma, cell, model, prev) = (cx.gamma, cx.cell, cx.model, cx.chain);
     let Some(last) = prev.last() else {
         return Ok(Vec::new());
     };
@@ -391,13 +491,8 @@ fn chain_guesses(
 
 /// The chain start: continuation from the Hopf point at the cell's `N`
 /// past `pe`, then Newton–Picard at `pe` from the last continuation point.
-fn from_hopf(
-    gamma: f64,
-    branch: Branch,
-    cell: &RowCell,
-    model: &Model,
-    nw: &Newton,
-) -> Result<LeadingOrbit, solver::Error> {
+fn from_hopf(cx: &CellCtx) -> Result<LeadingOrbit, solver::Error> {
+    let (gamma, branch, cell, nw) = (cx.gamma, cx.branch, cx.cell, cx.nw);
     let opts = ContinuationOptions {
         // 20 corrector iterations as the `bifurcation` target (the chord
         // corrector converges linearly; with 12 the steps stay small and
@@ -425,15 +520,7 @@ fn from_hopf(
                 cell.pe, run.stop
             ))
         })?;
-    solve_leading(
-        model,
-        branch,
-        &last.orbit.x0,
-        last.orbit.period_s,
-        &nw.shooting(cell.dt_s),
-        &nw.leading(),
-        None,
-    )
+    cx.solve(&last.orbit.x0, last.orbit.period_s, None)
 }
 
 /// Sub-steps in Pe of the `bridged` guess.
@@ -446,32 +533,26 @@ const BRIDGE_SUBSTEPS: usize = 4;
 /// resolution only), then stepped. Newton steps from a whole grid step
 /// away can leave the admissible states (`c <= -1`); a quarter step keeps
 /// the guess closer.
-fn bridged(
-    gamma: f64,
-    branch: Branch,
-    cell: &RowCell,
-    model: &Model,
-    chain: &[Prev],
-    nw: &Newton,
-) -> Result<LeadingOrbit, solver::Error> {
-    let last = chain
+fn bridged(cx: &CellCtx) -> Result<LeadingOrbit, solver::Error> {
+    let (gamma, cell) = (cx.gamma, cx.cell);
+    let last = cx
+        .chain
         .last()
         .ok_or_else(|| solver::Error::Invalid("no chain".into()))?;
-    let (sh, lopts) = (nw.shooting(cell.dt_s), nw.leading());
     let (mut x, mut t, mut sub) = (last.x0.clone(), last.period_s, Some(last.subspace.clone()));
     if last.n != cell.n {
         let from = Model::new(params(gamma, last.pe, last.n))?;
         let at = Model::new(params(gamma, last.pe, cell.n))?;
-        let o = solve_leading(&at, branch, &regrid(&from, &at, &x), t, &sh, &lopts, None)?;
+        let o = cx.solve_at(&at, &regrid(&from, &at, &x), t, None)?;
         (x, t, sub) = (o.x0, o.period_s, Some(o.subspace));
     }
     for j in 1..BRIDGE_SUBSTEPS {
         let pe = last.pe + (cell.pe - last.pe) * j as f64 / BRIDGE_SUBSTEPS as f64;
         let m = Model::new(params(gamma, pe, cell.n))?;
-        let o = solve_leading(&m, branch, &x, t, &sh, &lopts, sub.take())?;
+        let o = cx.solve_at(&m, &x, t, sub.take())?;
         (x, t, sub) = (o.x0, o.period_s, Some(o.subspace));
     }
-    solve_leading(model, branch, &x, t, &sh, &lopts, sub)
+    cx.solve(&x, t, sub)
 }
 
 /// The cheap chain start: a simulated approach to the orbit at half the
@@ -479,22 +560,9 @@ fn bridged(
 /// crossing times; at dt 0.1 s their jitter on the 27-s symmetric period
 /// exceeds `from_simulation`'s 1e-5 test for 20 000 s at Pe 6, γ 1e-5, at
 /// 0.05 s it passes after 830 s), then Newton–Picard at the cell's step.
-fn from_simulation(
-    branch: Branch,
-    cell: &RowCell,
-    model: &Model,
-    nw: &Newton,
-) -> Result<LeadingOrbit, solver::Error> {
-    let g = guess::from_simulation(model, branch, 0.5 * cell.dt_s, nw.sim_t_max_s)?;
-    solve_leading(
-        model,
-        branch,
-        &g.x,
-        g.period_s,
-        &nw.shooting(cell.dt_s),
-        &nw.leading(),
-        None,
-    )
+fn from_simulation(cx: &CellCtx) -> Result<LeadingOrbit, solver::Error> {
+    let g = guess::from_simulation(cx.model, cx.branch, 0.5 * cx.cell.dt_s, cx.nw.sim_t_max_s)?;
+    cx.solve(&g.x, g.period_s, None)
 }
 
 /// The class's Hopf point at `n` nodes (memoised per `n`), `None` if none in `[0, 40]`.
@@ -548,23 +616,17 @@ impl Budget {
 
 /// Solve one cell from the guesses in order (module docs); the orbit and
 /// its seed, or every guess's error.
-#[allow(clippy::too_many_arguments)]
 fn solve_cell(
-    gamma: f64,
-    branch: Branch,
-    cell: &RowCell,
-    model: &Model,
-    chain: &[Prev],
-    nw: &Newton,
+    cx: &CellCtx,
     pe_hopf: f64,
     budget: &mut Budget,
 ) -> Result<(LeadingOrbit, &'static str), String> {
+    let (cell, chain) = (cx.cell, cx.chain);
     let mut errors = Vec::new();
-    let sh = nw.shooting(cell.dt_s);
-    match chain_guesses(gamma, cell, model, chain) {
+    match chain_guesses(cx) {
         Ok(gs) => {
             for (x, t, start, how) in gs {
-                match solve_leading(model, branch, &x, t, &sh, &nw.leading(), start) {
+                match cx.solve(&x, t, start) {
                     Ok(o) => return Ok((o, how)),
                     Err(e) => errors.push(format!("{how}: {e}")),
                 }
@@ -573,14 +635,14 @@ fn solve_cell(
         Err(e) => errors.push(format!("chain: {e}")),
     }
     if !chain.is_empty() {
-        match bridged(gamma, branch, cell, model, chain, nw) {
+        match bridged(cx) {
             Ok(o) => return Ok((o, "bridged")),
             Err(e) => errors.push(format!("bridged: {e}")),
         }
     }
     if budget.simulations(cell.n) < MAX_SIMULATIONS {
         budget.used.push((cell.n, false));
-        match from_simulation(branch, cell, model, nw) {
+        match from_simulation(cx) {
             Ok(o) => return Ok((o, "simulation")),
             Err(e) => errors.push(format!("simulation: {e}")),
         }
@@ -606,7 +668,7 @@ fn solve_cell(
         return Err(errors.join("; "));
     }
     budget.used.push((cell.n, true));
-    match from_hopf(gamma, branch, cell, model, nw) {
+    match from_hopf(cx) {
         Ok(o) => Ok((o, "hopf_continuation")),
         Err(e) => {
             errors.push(format!("hopf_continuation: {e}"));
@@ -654,7 +716,15 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
             }
         };
         let t0 = std::time::Instant::now();
-        let got = solve_cell(gamma, branch, cell, &model, &chain, nw, pe_h, &mut budget);
+        let cx = CellCtx {
+            gamma,
+            branch,
+            cell,
+            model: &model,
+            chain: &chain,
+            nw,
+        };
+        let got = solve_cell(&cx, pe_h, &mut budget);
         if std::env::var_os("PORODROP_ATTRACTORS_DEBUG").is_some() {
             eprintln!(
                 "attractors: γ {gamma:e} {} Pe {} N {}: {} ({:.1} s)",
@@ -674,18 +744,22 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                 if chain.last().is_some_and(|p| p.n != cell.n) {
                     chain.clear();
                 }
-                chain.push(Prev {
-                    pe: cell.pe,
-                    n: cell.n,
-                    x0: o.x0,
-                    period_s: o.period_s,
-                    subspace: o.subspace,
-                });
+                chain.push(Prev::of(cell, o));
                 if chain.len() > 2 {
                     chain.remove(0);
                 }
             }
-            Err(reason) => out.push(ClassOrbit::missing(Status::NoConvergence, reason)),
+            Err(reason) => {
+                // Lever c: the computed conditioning of the nearest orbit.
+                let why = match chain.last() {
+                    Some(p) => p.conditioning(),
+                    None => "no orbit of this class found before it along the row".into(),
+                };
+                out.push(ClassOrbit::missing(
+                    Status::NoConvergence,
+                    format!("{reason}; {why}"),
+                ))
+            }
         }
     }
     out

@@ -61,6 +61,19 @@ fn orbit_columns(prefix: &str, rows: &[Row], get: fn(&Row) -> &ClassOrbit) -> Ve
         Column::new(name("mean_speed_um_s"), o(&|c| c.mean_speed_um_s)),
         Column::new(name("amplitude_um"), o(&|c| c.position_amplitude_um)),
         Column::new(name("residual"), o(&|c| c.residual)),
+        Column::new(name("residual_floor"), o(&|c| c.residual_floor)),
+        Column::new(
+            name("scaled_steps"),
+            rows.iter()
+                .map(|r| get(r).scaled_steps.map(|v| v as u32))
+                .collect::<Vec<Option<u32>>>(),
+        ),
+        Column::new(
+            name("halvings"),
+            rows.iter()
+                .map(|r| get(r).halvings.map(|v| v as u32))
+                .collect::<Vec<Option<u32>>>(),
+        ),
     ]
 }
 

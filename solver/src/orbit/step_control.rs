@@ -1,0 +1,172 @@
+//! Step control of the Newton–Picard iteration ([`super::picard`]): keep a
+//! step inside the admissible states, backtrack it while the residual does
+//! not decrease, and recognise the round-off floor of the residual.
+//!
+//! - **Admissibility.** The regulator must stay `c > -1`, where
+//!   `T(c) = T_0 - ξ c/(1+c)` is singular. A step `x → x + α Δx` is first
+//!   shortened so that no node covers more than [`TO_BOUNDARY`] of its
+//!   distance to `c = -1` (the fraction-to-boundary rule of interior-point
+//!   methods): `α ≤ TO_BOUNDARY (1 + c_j) / (-Δc_j)` for every `Δc_j < 0`.
+//! - **Backtracking.** The step is accepted when the relative residual of
+//!   the new point meets `|r(α)| ≤ (1 - ARMIJO α) |r(0)|` (Armijo on `|r|`);
+//!   else, or when the map from the new point leaves the admissible states
+//!   (`c <= -1` inside the period), `α` is halved, at most [`MAX_HALVINGS`]
+//!   times. Trial points cost one map pass of the state alone (no tangent
+//!   columns).
+//! - **Round-off floor.** The residual of a map evaluated in floating point
+//!   cannot fall below the variation its round-off gives it. That floor is
+//!   estimated as the largest change of the residual vector between the map
+//!   at `x` and at two copies of `x` perturbed in every component by one
+//!   unit of round-off (`±ε |x_i|`, two fixed sign patterns), relative to
+//!   `|y|`. Where the residual stalls (no halving in [`STALL`] passes, or no
+//!   step fraction decreases it) above the tolerance, the orbit is accepted
+//!   only if the residual is at most [`FLOOR_FACTOR`] times that estimate and
+//!   at most [`FLOOR_CEILING`] times the tolerance, and it is reported with
+//!   the estimate ([`super::LeadingOrbit::floor`]); never a silently looser
+//!   tolerance.
+
+use super::period_map::FlowMap;
+use super::shooting::{norm, MapKind};
+use super::symmetry::{reflect, Basis};
+use crate::error::{Error, Result};
+
+/// Largest fraction of a node's distance to `c = -1` one step may cover.
+pub const TO_BOUNDARY: f64 = 0.9;
+/// Most halvings of one step.
+pub const MAX_HALVINGS: usize = 8;
+/// Armijo constant of the sufficient decrease `|r(α)| ≤ (1 - ARMIJO α) |r(0)|`.
+pub const ARMIJO: f64 = 1e-4;
+/// Passes without halving the best residual that make a stall.
+pub const STALL: usize = 3;
+/// A stalled residual is at the round-off floor if at most this times the
+/// floor estimate: two independent round-off samples differ by about √2
+/// times one, so a residual of pure round-off is ≈ 0.7 of the estimate;
+/// 4 leaves room for the spread of a two-sample estimate.
+pub const FLOOR_FACTOR: f64 = 4.0;
+/// Nor above this times the shooting tolerance: at the tolerance 1e-10 of
+/// the `attractors` target a floor accepted at 1e-8 still leaves the orbit
+/// three decades below the discretisation error of its period (~1e-5).
+pub const FLOOR_CEILING: f64 = 100.0;
+
+/// Largest `α ∈ (0, 1]` such that `c + α Δc` covers at most [`TO_BOUNDARY`]
+/// of every node's distance to `c = -1` (`x`, `dx` full states `[u; c]`,
+/// `n` nodes).
+pub fn to_boundary(x: &[f64], dx: &[f64], n: usize) -> f64 {
+    x[n..]
+        .iter()
+        .zip(&dx[n..])
+        .filter(|(_, d)| **d < 0.0)
+        .map(|(c, d)| TO_BOUNDARY * (1.0 + c) / -d)
+        .fold(1.0, f64::min)
+}
+
+/// The residual vector `Q_Wᵀ(P(x) - x)` of the map alone (no tangent).
+pub fn residual_vector(
+    map: &mut FlowMap,
+    basis: &Basis,
+    x: &[f64],
+    period_s: f64,
+    steps: usize,
+    kind: MapKind,
+) -> Result<Vec<f64>> {
+    let mut end = x.to_vec();
+    let h = period_s / steps as f64;
+    let taken = match kind {
+        MapKind::Period => steps,
+        MapKind::HalfReflected => steps / 2,
+    };
+    map.advance(&mut end, h, taken, None, |_, _| {})?;
+    if kind == MapKind::HalfReflected {
+        end = reflect(&end);
+    }
+    let diff: Vec<f64> = end.iter().zip(x).map(|(a, b)| a - b).collect();
+    Ok(basis.w_coords(&diff))
+}
+
+/// The trial's relative residual, or `None` where the map from it leaves
+/// the admissible states (or is not finite); other errors pass.
+pub fn trial_residual(
+    map: &mut FlowMap,
+    basis: &Basis,
+    x: &[f64],
+    period_s: f64,
+    steps: usize,
+    kind: MapKind,
+    y_norm: f64,
+) -> Result<Option<f64>> {
+    if x[x.len() / 2..].iter().any(|&c| !(c > -1.0)) {
+        return Ok(None);
+    }
+    match residual_vector(map, basis, x, period_s, steps, kind) {
+        Ok(r) => Ok(Some(norm(&r) / y_norm.max(f64::MIN_POSITIVE))),
+        Err(Error::BlowUp { .. }) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// The round-off floor of the relative residual at `x` (module docs).
+pub fn floor_estimate(
+    map: &mut FlowMap,
+    basis: &Basis,
+    x: &[f64],
+    period_s: f64,
+    steps: usize,
+    kind: MapKind,
+    y_norm: f64,
+) -> Result<f64> {
+    let r0 = residual_vector(map, basis, x, period_s, steps, kind)?;
+    let mut floor: f64 = 0.0;
+    for pattern in [1usize, 2] {
+        let xp: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let s = if (i / pattern) % 2 == 0 { 1.0 } else { -1.0 };
+                v + s * f64::EPSILON * v.abs()
+            })
+            .collect();
+        let r = residual_vector(map, basis, &xp, period_s, steps, kind)?;
+        let d: Vec<f64> = r.iter().zip(&r0).map(|(a, b)| a - b).collect();
+        floor = floor.max(norm(&d));
+    }
+    Ok(floor / y_norm.max(f64::MIN_POSITIVE))
+}
+
+/// Whether the residual history (one entry per pass, at accepted points)
+/// has stalled: none of the last [`STALL`] is below half the best before.
+pub fn stalled(history: &[f64]) -> bool {
+    if history.len() <= STALL {
+        return false;
+    }
+    let (before, last) = history.split_at(history.len() - STALL);
+    let best = before.iter().copied().fold(f64::INFINITY, f64::min);
+    last.iter().all(|&r| r > 0.5 * best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn to_boundary_stops_short_of_c_minus_one() {
+        // n = 2: u = [0, 0], c = [0, -0.5]; Δc = [-2, -1] would reach -2, -1.5.
+        let x = [0.0, 0.0, 0.0, -0.5];
+        let dx = [5.0, 5.0, -2.0, -1.0];
+        let a = to_boundary(&x, &dx, 2);
+        // Node 2: 0.9 · 1 / 2 = 0.45; node 3: 0.9 · 0.5 / 1 = 0.45.
+        assert!((a - 0.45).abs() < 1e-15, "{a}");
+        for (c, d) in x[2..].iter().zip(&dx[2..]) {
+            let to = c + a * d;
+            assert!(to > -1.0 && (to - c) <= 0.9 * (1.0 + c) + 1e-15);
+        }
+        // Steps away from the boundary are not shortened.
+        assert_eq!(to_boundary(&x, &[0.0, 0.0, 1.0, 3.0], 2), 1.0);
+    }
+
+    #[test]
+    fn a_stall_needs_three_passes_without_halving() {
+        assert!(!stalled(&[1e-3, 1e-6, 1e-9]));
+        assert!(!stalled(&[1e-3, 1e-6, 1e-9, 2e-9, 1e-9, 4e-10]));
+        assert!(stalled(&[1e-3, 1e-6, 1e-9, 2e-9, 1e-9, 6e-10]));
+    }
+}
