@@ -9,7 +9,10 @@
 //! bench's `*_quick.png`) to `paper/figures/` and renders the report to
 //! `paper/REPRODUCTION.md`. It refuses (one line, nothing written) unless
 //! every figure target's PNG and the *full* bench's summary exist, so the
-//! committed report never carries quick-bench numbers.
+//! committed report never carries quick-bench numbers. The PNGs of the
+//! standalone targets (`attractors.png` of `cargo xtask attractors`, not
+//! part of `cargo xtask figures`) are copied when they exist and never
+//! required.
 
 use crate::figs::common::{
     bench_name, bench_plot_name, data_root, figure_dir, published_dir, FigError,
@@ -127,6 +130,14 @@ mod tests {
         std::fs::write(bench.join("summary.json"), b"{\"quick\": false}").unwrap();
         let p = plan(&data, &figs, &paper).unwrap();
         assert_eq!(p.len(), stems.len() - 1);
+        // A standalone target's PNG is copied when present, never required.
+        assert!(!p.iter().any(|(f, _)| f.ends_with("attractors.png")));
+        std::fs::write(figs.join("attractors.png"), b"png").unwrap();
+        let p = plan(&data, &figs, &paper).unwrap();
+        assert_eq!(p.len(), stems.len());
+        assert!(p
+            .iter()
+            .any(|(_, to)| *to == paper.join("figures").join("attractors.png")));
         assert!(p
             .iter()
             .all(|(_, to)| to.starts_with(paper.join("figures"))));

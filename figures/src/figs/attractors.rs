@@ -288,6 +288,35 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     extra.insert("cross_table".into(), table::cross_table(&rows));
     extra.insert("not_found_reasons".into(), table::reasons(&rows));
     extra.insert(
+        "not_found_cells".into(),
+        serde_json::Value::Array(
+            rows.iter()
+                .filter(|r| r.verdict == Verdict::NotFound)
+                .map(table::not_found_entry)
+                .collect(),
+        ),
+    );
+    // Step control of the final solves (solver::orbit::step_control).
+    let classes = || rows.iter().flat_map(|r| [&r.sym, &r.anti]);
+    for (key, k) in [
+        (
+            "count_orbits_at_residual_floor",
+            classes().filter(|c| c.residual_floor.is_some()).count(),
+        ),
+        (
+            "count_orbits_with_scaled_steps",
+            classes()
+                .filter(|c| c.scaled_steps.unwrap_or(0) > 0)
+                .count(),
+        ),
+        (
+            "count_orbits_with_halvings",
+            classes().filter(|c| c.halvings.unwrap_or(0) > 0).count(),
+        ),
+    ] {
+        numbers.insert(key.into(), k as f64);
+    }
+    extra.insert(
         "switching_cells".into(),
         serde_json::Value::Array(switching.iter().map(|r| table::switch_entry(r)).collect()),
     );

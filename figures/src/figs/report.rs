@@ -3,11 +3,13 @@
 //!
 //! - [`engine`]: generic — claims loading and checks, number lookup, the
 //!   verdicts ([`judge`]) and the claims table; tested on its own.
-//! - [`fig3`], [`bench`]: the figure-specific text (the phase diagram's
-//!   definitions and robustness, the work-precision study).
+//! - [`fig3`], [`bench`], [`attractors`]: the figure-specific text (the
+//!   phase diagram's definitions and robustness, the work-precision study,
+//!   Fig. 3 as attractors from the standalone `attractors` target).
 //! - here: the order of the sections and the figure gallery (whose text is
 //!   data: the `[[figure]]` entries of `paper/claims.toml`).
 
+pub mod attractors;
 pub mod bench;
 pub mod engine;
 pub mod fig3;
@@ -40,6 +42,7 @@ pub fn render(claims: &Claims, root: &Path) -> Result<String, FigError> {
     );
     engine::claims_section(&mut out, claims, root)?;
     figures_section(&mut out, claims, root)?;
+    attractors::section(&mut out, root)?;
     bench::section(&mut out, root)?;
     Ok(out)
 }

@@ -94,7 +94,7 @@ pub fn trial_residual(
     kind: MapKind,
     y_norm: f64,
 ) -> Result<Option<f64>> {
-    if x[x.len() / 2..].iter().any(|&c| !(c > -1.0)) {
+    if x[x.len() / 2..].iter().any(|&c| c.is_nan() || c <= -1.0) {
         return Ok(None);
     }
     match residual_vector(map, basis, x, period_s, steps, kind) {

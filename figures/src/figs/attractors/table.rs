@@ -209,3 +209,29 @@ pub fn switch_entry(r: &Row) -> Value {
         "antisymmetric_orbit": {"status": r.anti.status.label(), "amplitude_um": r.anti.position_amplitude_um, "mean_speed_um_s": r.anti.mean_speed_um_s, "period_s": r.anti.period_s},
     })
 }
+
+/// A cell whose verdict is `not_found`: per class not found, its status,
+/// the computed conditioning of the nearest orbit (the reason's last part,
+/// `orbits.rs`) and the first guess's error.
+pub fn not_found_entry(r: &Row) -> Value {
+    let class = |c: &ClassOrbit| {
+        let parts: Vec<&str> = c.reason.split("; ").collect();
+        json!({
+            "status": c.status.label(),
+            "first_error": parts.first().copied().unwrap_or(""),
+            "why": if c.status == super::orbits::Status::NoConvergence {
+                parts.last().copied().unwrap_or("")
+            } else {
+                ""
+            },
+        })
+    };
+    json!({
+        "gamma_kg_s": r.cell.gamma_kg_s,
+        "pe": r.cell.pe,
+        "n": r.cell.n,
+        "fig3_class": r.cell.class.label(),
+        "symmetric_orbit": class(&r.sym),
+        "antisymmetric_orbit": class(&r.anti),
+    })
+}
