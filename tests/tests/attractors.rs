@@ -195,6 +195,7 @@ fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
         residual_floor: None,
         scaled_steps: Some(0),
         halvings: Some(1),
+        unchecked_steps: Some(0),
         method: "leading".into(),
         mu_error: Some(1e-7),
         steps: None,

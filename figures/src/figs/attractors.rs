@@ -313,6 +313,12 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
             "count_orbits_with_halvings",
             classes().filter(|c| c.halvings.unwrap_or(0) > 0).count(),
         ),
+        (
+            "count_orbits_with_unchecked_steps",
+            classes()
+                .filter(|c| c.unchecked_steps.unwrap_or(0) > 0)
+                .count(),
+        ),
     ] {
         numbers.insert(key.into(), k as f64);
     }

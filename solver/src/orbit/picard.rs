@@ -22,6 +22,20 @@
 //! the shooting tolerance *and* the leading Ritz pair of each class meets
 //! [`super::leading::LeadingOptions::tol`] at that same point.
 //!
+//! **Step control** ([`super::step_control`]). The correction is a
+//! direction, not a step: its period change is capped at `0.2 T`, it is
+//! shortened so that no node covers more than 90 % of its distance to
+//! `c = -1` (where `T(c)` is singular), and then halved while the map from
+//! the trial point (one pass of the state alone) leaves `c > -1` or the
+//! trial fails the natural monotonicity test, at most 8 times. Where no
+//! fraction passes, the largest admissible one is taken (counted in
+//! [`LeadingOrbit::unchecked_steps`]; the iteration cap bounds them); where
+//! none is admissible, an error. Where the residual stalls above the
+//! tolerance (three passes without halving it, or no fraction passing) the
+//! orbit is accepted only at the round-off floor of the residual (at most 4
+//! times its estimate, or a correction below `1e3 ε |y|`; never above 100
+//! times the tolerance), and [`LeadingOrbit::floor`] carries the estimate.
+//!
 //! The orbit found is the same fixed point of the same discrete map as
 //! [`super::solve`]'s (same steps per period for the same guess); only the
 //! Floquet spectrum is partial.
@@ -30,8 +44,8 @@ use super::leading::{pass, ritz_step, Leading, LeadingOptions, Ritz, Subspace};
 use super::period_map::FlowMap;
 use super::shooting::{hss_origin, norm, state_at, steps_for, ShootingOptions};
 use super::step_control::{
-    floor_estimate, stalled, to_boundary, trial_residual, ARMIJO, FLOOR_CEILING, FLOOR_FACTOR,
-    MAX_HALVINGS,
+    floor_estimate, round_off_step, stalled, to_boundary, trial_residual, FLOOR_CEILING,
+    FLOOR_FACTOR, MAX_HALVINGS, MONOTONICITY,
 };
 use super::symmetry::Basis;
 use super::{symmetrise, Branch};
@@ -72,6 +86,9 @@ pub struct LeadingOrbit {
     /// Halvings of steps that did not decrease the residual or left the
     /// admissible states.
     pub halvings: usize,
+    /// Steps taken without passing the monotonicity test (no fraction did;
+    /// the largest admissible one was taken).
+    pub unchecked_steps: usize,
 }
 
 impl LeadingOrbit {
@@ -137,13 +154,15 @@ pub fn solve_leading(
         history.push(res);
         let f_ref = basis.w_coords(&map.rhs(&x)?);
         let newton = res > opts.tol;
+        // The step and what its simplified corrections need (the old subspace).
         let step = if newton {
             let f_end: Vec<f64> = basis
                 .w_coords(&map.rhs(&end)?)
                 .iter()
                 .map(|v| v * kind.fraction())
                 .collect();
-            Some(newton_picard_step(&sub, &z, &r, &f_end, &f_ref)?)
+            let d = newton_picard_step(&sub, &z, &r, &f_end, &f_ref)?;
+            Some((d, sub.clone(), z.clone(), f_end))
         } else {
             None
         };
@@ -178,9 +197,10 @@ pub fn solve_leading(
                 floor,
                 scaled_steps: ctl.scaled,
                 halvings: ctl.halvings,
+                unchecked_steps: ctl.unchecked,
             })
         };
-        let Some((dy, dt)) = step else {
+        let Some(((dy, dt), sub0, z0, f_end)) = step else {
             if ok {
                 return done(None, ritz, sub, &ctl);
             }
@@ -192,7 +212,7 @@ pub fn solve_leading(
                 return Ok(None);
             }
             let floor = floor_estimate(map, &basis, &x, period_now, steps, kind, y_norm)?;
-            Ok((res <= FLOOR_FACTOR * floor).then_some(floor))
+            Ok((res <= FLOOR_FACTOR * floor || round_off_step(&dy, y_norm)).then_some(floor))
         };
         if stalled(&history) {
             if let Some(floor) = at_floor(&mut map)? {
@@ -216,8 +236,13 @@ pub fn solve_leading(
             ctl.scaled += 1;
         }
         let mut alpha = damp.min(adm);
+        // Natural monotonicity (Deuflhard): the simplified correction at the
+        // trial, with this pass's subspace and tangent, must shrink.
+        let f_norm = norm(&f_ref);
+        let size = |d: &[f64], t: f64| (dot(d, d) + (t * f_norm).powi(2)).sqrt();
+        let full = size(&dy, dt);
+        let (mut first_admissible, mut left) = (None, 0);
         let mut accepted = false;
-        let mut left = 0;
         for h in 0..=MAX_HALVINGS {
             if h > 0 {
                 alpha *= 0.5;
@@ -228,26 +253,36 @@ pub fn solve_leading(
                 continue;
             }
             let xt: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a + alpha * d).collect();
-            let yt: Vec<f64> = y.iter().zip(&dy).map(|(a, d)| a + alpha * d).collect();
-            match trial_residual(&mut map, &basis, &xt, t_new, steps, kind, norm(&yt))? {
-                Some(rt) if rt <= (1.0 - ARMIJO * alpha) * res => {
-                    y = yt;
-                    period = t_new;
-                    accepted = true;
-                    break;
-                }
-                Some(_) => {}
-                None => left += 1,
+            let Some(rt) = trial_residual(&mut map, &basis, &xt, t_new, steps, kind)? else {
+                left += 1;
+                continue;
+            };
+            first_admissible.get_or_insert(alpha);
+            let (sy, st) = newton_picard_step(&sub0, &z0, &rt, &f_end, &f_ref)?;
+            if size(&sy, st) <= (1.0 - MONOTONICITY * alpha) * full {
+                accepted = true;
+                break;
             }
         }
         if !accepted {
             if let Some(floor) = at_floor(&mut map)? {
                 return done(Some(floor), ritz, sub, &ctl);
             }
-            return Err(Error::Invalid(format!(
-                "Newton-Picard step does not decrease the residual {res:.2e} in {MAX_HALVINGS} halvings ({left} of the trial points left the admissible states c > -1) after {it} passes"
-            )));
+            // No fraction passes: the largest admissible one (non-monotone).
+            match first_admissible {
+                Some(a) => {
+                    alpha = a;
+                    ctl.unchecked += 1;
+                }
+                None => {
+                    return Err(Error::Invalid(format!(
+                        "Newton-Picard step leaves the admissible states c > -1 at every fraction down to 2^-{MAX_HALVINGS} ({left} trials; residual {res:.2e} after {it} passes)"
+                    )))
+                }
+            }
         }
+        y.iter_mut().zip(&dy).for_each(|(a, d)| *a += alpha * d);
+        period += alpha * dt;
     }
     Err(Error::Invalid(format!(
         "Newton-Picard did not converge in {cap} passes (last residual {last_res:.2e})"
@@ -259,6 +294,7 @@ pub fn solve_leading(
 struct Control {
     scaled: usize,
     halvings: usize,
+    unchecked: usize,
 }
 
 /// The Newton–Picard correction `(Δy, δT)` (module docs).

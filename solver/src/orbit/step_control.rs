@@ -7,9 +7,16 @@
 //!   shortened so that no node covers more than [`TO_BOUNDARY`] of its
 //!   distance to `c = -1` (the fraction-to-boundary rule of interior-point
 //!   methods): `α ≤ TO_BOUNDARY (1 + c_j) / (-Δc_j)` for every `Δc_j < 0`.
-//! - **Backtracking.** The step is accepted when the relative residual of
-//!   the new point meets `|r(α)| ≤ (1 - ARMIJO α) |r(0)|` (Armijo on `|r|`);
-//!   else, or when the map from the new point leaves the admissible states
+//! - **Backtracking.** The step is accepted when it passes the natural
+//!   monotonicity test of Deuflhard (affine invariant, unlike a test on
+//!   `|r|`, which Newton–Picard's approximate Jacobian and the ill-conditioned
+//!   `M - I` of a strongly unstable orbit make a poor merit function; a test
+//!   on `|r|` (Armijo) was tried first and stopped far guesses that converge:
+//!   15 of 31 cells of the γ = 0 row failed with it): the *simplified
+//!   correction* at the trial, `Δ̄ = -J⁻¹ r(α)` with this pass's subspace,
+//!   tangent and phase row (no new pass), must meet
+//!   `|Δ̄| ≤ (1 - MONOTONICITY α) |Δ|` (norm over `Δy` and `δT |F|`); else,
+//!   or when the map from the new point leaves the admissible states
 //!   (`c <= -1` inside the period), `α` is halved, at most [`MAX_HALVINGS`]
 //!   times. Trial points cost one map pass of the state alone (no tangent
 //!   columns).
@@ -19,9 +26,10 @@
 //!   at `x` and at two copies of `x` perturbed in every component by one
 //!   unit of round-off (`±ε |x_i|`, two fixed sign patterns), relative to
 //!   `|y|`. Where the residual stalls (no halving in [`STALL`] passes, or no
-//!   step fraction decreases it) above the tolerance, the orbit is accepted
-//!   only if the residual is at most [`FLOOR_FACTOR`] times that estimate and
-//!   at most [`FLOOR_CEILING`] times the tolerance, and it is reported with
+//!   step fraction passes the test) above the tolerance, the orbit is
+//!   accepted only if the residual is at most [`FLOOR_FACTOR`] times that
+//!   estimate, or the correction is itself round-off ([`round_off_step`]),
+//!   and the residual at most [`FLOOR_CEILING`] times the tolerance, and it is reported with
 //!   the estimate ([`super::LeadingOrbit::floor`]); never a silently looser
 //!   tolerance.
 
@@ -34,8 +42,11 @@ use crate::error::{Error, Result};
 pub const TO_BOUNDARY: f64 = 0.9;
 /// Most halvings of one step.
 pub const MAX_HALVINGS: usize = 8;
-/// Armijo constant of the sufficient decrease `|r(α)| ≤ (1 - ARMIJO α) |r(0)|`.
-pub const ARMIJO: f64 = 1e-4;
+/// The restricted monotonicity test `|Δ̄(α)| ≤ (1 - α/4) |Δ|` (Deuflhard,
+/// *Newton Methods for Nonlinear Problems*, 2004, NLEQ-ERR).
+pub const MONOTONICITY: f64 = 0.25;
+/// A correction below this times `ε |y|` is round-off itself.
+pub const ROUND_OFF_STEP: f64 = 1e3;
 /// Passes without halving the best residual that make a stall.
 pub const STALL: usize = 3;
 /// A stalled residual is at the round-off floor if at most this times the
@@ -83,7 +94,7 @@ pub fn residual_vector(
     Ok(basis.w_coords(&diff))
 }
 
-/// The trial's relative residual, or `None` where the map from it leaves
+/// The trial's residual vector, or `None` where the map from it leaves
 /// the admissible states (or is not finite); other errors pass.
 pub fn trial_residual(
     map: &mut FlowMap,
@@ -92,16 +103,20 @@ pub fn trial_residual(
     period_s: f64,
     steps: usize,
     kind: MapKind,
-    y_norm: f64,
-) -> Result<Option<f64>> {
+) -> Result<Option<Vec<f64>>> {
     if x[x.len() / 2..].iter().any(|&c| c.is_nan() || c <= -1.0) {
         return Ok(None);
     }
     match residual_vector(map, basis, x, period_s, steps, kind) {
-        Ok(r) => Ok(Some(norm(&r) / y_norm.max(f64::MIN_POSITIVE))),
+        Ok(r) => Ok(Some(r)),
         Err(Error::BlowUp { .. }) => Ok(None),
         Err(e) => Err(e),
     }
+}
+
+/// Whether the correction `dy` is at round-off: `|dy| ≤ ROUND_OFF_STEP ε |y|`.
+pub fn round_off_step(dy: &[f64], y_norm: f64) -> bool {
+    norm(dy) <= ROUND_OFF_STEP * f64::EPSILON * y_norm
 }
 
 /// The round-off floor of the relative residual at `x` (module docs).

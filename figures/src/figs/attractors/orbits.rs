@@ -139,6 +139,10 @@ pub struct ClassOrbit {
     /// left the admissible states).
     #[serde(default)]
     pub halvings: Option<usize>,
+    /// Steps of the final solve taken without passing the monotonicity
+    /// test (no fraction passed: the largest admissible one).
+    #[serde(default)]
+    pub unchecked_steps: Option<usize>,
     /// Steps per period of the orbit's map (not in the Parquet file).
     #[serde(default)]
     pub steps: Option<usize>,
@@ -168,6 +172,7 @@ impl ClassOrbit {
             residual_floor: None,
             scaled_steps: None,
             halvings: None,
+            unchecked_steps: None,
             steps: None,
             x0: None,
         }
@@ -352,6 +357,7 @@ fn found(model: &Model, lo: &LeadingOrbit, seed: &str, nw: &Newton) -> ClassOrbi
         residual_floor: lo.floor,
         scaled_steps: Some(lo.scaled_steps),
         halvings: Some(lo.halvings),
+        unchecked_steps: Some(lo.unchecked_steps),
         steps: Some(lo.steps),
         x0: Some(lo.x0.clone()),
     };

@@ -74,6 +74,12 @@ fn orbit_columns(prefix: &str, rows: &[Row], get: fn(&Row) -> &ClassOrbit) -> Ve
                 .map(|r| get(r).halvings.map(|v| v as u32))
                 .collect::<Vec<Option<u32>>>(),
         ),
+        Column::new(
+            name("unchecked_steps"),
+            rows.iter()
+                .map(|r| get(r).unchecked_steps.map(|v| v as u32))
+                .collect::<Vec<Option<u32>>>(),
+        ),
     ]
 }
 
