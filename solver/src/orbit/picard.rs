@@ -27,7 +27,9 @@
 //! shortened so that no node covers more than 90 % of its distance to
 //! `c = -1` (where `T(c)` is singular), and then halved while the map from
 //! the trial point (one pass of the state alone) leaves `c > -1` or the
-//! trial fails the natural monotonicity test, at most 8 times. Where no
+//! trial fails the natural monotonicity test, at most 8 times. A correction
+//! below `1e-6 |y|` (the local regime, where Newton–Picard contracts and a
+//! test would only see round-off) is taken without trial. Where no
 //! fraction passes, the largest admissible one is taken (counted in
 //! [`LeadingOrbit::unchecked_steps`]; the iteration cap bounds them); where
 //! none is admissible, an error. Where the residual stalls above the
@@ -45,7 +47,7 @@ use super::period_map::FlowMap;
 use super::shooting::{hss_origin, norm, state_at, steps_for, ShootingOptions};
 use super::step_control::{
     floor_estimate, round_off_step, stalled, to_boundary, trial_residual, FLOOR_CEILING,
-    FLOOR_FACTOR, MAX_HALVINGS, MONOTONICITY,
+    FLOOR_FACTOR, LOCAL_STEP, MAX_HALVINGS, MONOTONICITY,
 };
 use super::symmetry::Basis;
 use super::{symmetrise, Branch};
@@ -243,7 +245,13 @@ pub fn solve_leading(
         let full = size(&dy, dt);
         let (mut first_admissible, mut left) = (None, 0);
         let mut accepted = false;
+        // A small correction (the local regime) is taken without trial.
+        let local = norm(&dy) <= LOCAL_STEP * y_norm;
         for h in 0..=MAX_HALVINGS {
+            if local {
+                accepted = true;
+                break;
+            }
             if h > 0 {
                 alpha *= 0.5;
                 ctl.halvings += 1;

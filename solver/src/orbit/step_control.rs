@@ -45,6 +45,12 @@ pub const MAX_HALVINGS: usize = 8;
 /// The restricted monotonicity test `|Δ̄(α)| ≤ (1 - α/4) |Δ|` (Deuflhard,
 /// *Newton Methods for Nonlinear Problems*, 2004, NLEQ-ERR).
 pub const MONOTONICITY: f64 = 0.25;
+/// A correction `|Δy| ≤ LOCAL_STEP |y|` is taken without trial: in this
+/// local regime Newton–Picard contracts, and the test at a residual near
+/// the tolerance sees round-off (measured: with a trial at every step, up to
+/// 55 halvings per orbit at N 64 near the tolerance, and the row jobs took
+/// several times longer).
+pub const LOCAL_STEP: f64 = 1e-6;
 /// A correction below this times `ε |y|` is round-off itself.
 pub const ROUND_OFF_STEP: f64 = 1e3;
 /// Passes without halving the best residual that make a stall.
