@@ -22,6 +22,22 @@
 //! the shooting tolerance *and* the leading Ritz pair of each class meets
 //! [`super::leading::LeadingOptions::tol`] at that same point.
 //!
+//! **Step control** ([`super::step_control`]). The correction is a
+//! direction, not a step: its period change is capped at `0.2 T`, it is
+//! shortened so that no node covers more than 90 % of its distance to
+//! `c = -1` (where `T(c)` is singular), and then halved while the map from
+//! the trial point (one pass of the state alone) leaves `c > -1` or the
+//! trial fails the natural monotonicity test, at most 8 times. A correction
+//! below `1e-6 |y|` (the local regime, where Newton–Picard contracts and a
+//! test would only see round-off) is taken without trial. Where no
+//! fraction passes, the largest admissible one is taken (counted in
+//! [`LeadingOrbit::unchecked_steps`]; the iteration cap bounds them); where
+//! none is admissible, an error. Where the residual stalls above the
+//! tolerance (three passes without halving it, or no fraction passing) the
+//! orbit is accepted only at the round-off floor of the residual (at most 4
+//! times its estimate, or a correction below `1e3 ε |y|`; never above 100
+//! times the tolerance), and [`LeadingOrbit::floor`] carries the estimate.
+//!
 //! The orbit found is the same fixed point of the same discrete map as
 //! [`super::solve`]'s (same steps per period for the same guess); only the
 //! Floquet spectrum is partial.
@@ -29,6 +45,10 @@
 use super::leading::{pass, ritz_step, Leading, LeadingOptions, Ritz, Subspace};
 use super::period_map::FlowMap;
 use super::shooting::{hss_origin, norm, state_at, steps_for, ShootingOptions};
+use super::step_control::{
+    floor_estimate, round_off_step, stalled, to_boundary, trial_residual, FLOOR_CEILING,
+    FLOOR_FACTOR, LOCAL_STEP, MAX_HALVINGS, MONOTONICITY,
+};
 use super::symmetry::Basis;
 use super::{symmetrise, Branch};
 use crate::error::{Error, Result};
@@ -59,6 +79,18 @@ pub struct LeadingOrbit {
     pub x0: Vec<f64>,
     /// The final subspace: a start for a neighbouring orbit.
     pub subspace: Subspace,
+    /// `Some(estimate)` where the residual stalled above the tolerance and
+    /// was accepted at its round-off floor ([`super::step_control`]): the
+    /// estimated floor of the relative residual.
+    pub floor: Option<f64>,
+    /// Steps shortened to stay admissible (`c > -1`, fraction to boundary).
+    pub scaled_steps: usize,
+    /// Halvings of steps that did not decrease the residual or left the
+    /// admissible states.
+    pub halvings: usize,
+    /// Steps taken without passing the monotonicity test (no fraction did;
+    /// the largest admissible one was taken).
+    pub unchecked_steps: usize,
 }
 
 impl LeadingOrbit {
@@ -110,23 +142,29 @@ pub fn solve_leading(
         }
     };
     let cap = opts.max_iterations + lopts.max_passes;
+    let mut ctl = Control::default();
+    let mut history: Vec<f64> = Vec::new();
     let mut last_res = f64::INFINITY;
     for it in 1..=cap {
         let x = state_at(&basis, &xc, &y);
         let (end, z) = pass(&mut map, &basis, &x, period, steps, kind, &sub)?;
         let diff: Vec<f64> = end.iter().zip(&x).map(|(a, b)| a - b).collect();
         let r = basis.w_coords(&diff);
-        let res = norm(&r) / norm(&y).max(f64::MIN_POSITIVE);
+        let y_norm = norm(&y);
+        let res = norm(&r) / y_norm.max(f64::MIN_POSITIVE);
         last_res = res;
+        history.push(res);
         let f_ref = basis.w_coords(&map.rhs(&x)?);
         let newton = res > opts.tol;
+        // The step and what its simplified corrections need (the old subspace).
         let step = if newton {
             let f_end: Vec<f64> = basis
                 .w_coords(&map.rhs(&end)?)
                 .iter()
                 .map(|v| v * kind.fraction())
                 .collect();
-            Some(newton_picard_step(&sub, &z, &r, &f_end, &f_ref)?)
+            let d = newton_picard_step(&sub, &z, &r, &f_end, &f_ref)?;
+            Some((d, sub.clone(), z.clone(), f_end))
         } else {
             None
         };
@@ -141,45 +179,130 @@ pub fn solve_leading(
                 l.0, l.1
             );
         }
-        match step {
-            None if ok => {
-                return Ok(LeadingOrbit {
-                    branch,
-                    period_s: period,
-                    steps,
-                    dt_s: period / steps as f64,
-                    residual: res,
+        let period_now = period;
+        let done = |floor: Option<f64>, ritz: Vec<Ritz>, sub: Subspace, ctl: &Control| {
+            Ok(LeadingOrbit {
+                branch,
+                period_s: period_now,
+                steps,
+                dt_s: period_now / steps as f64,
+                residual: res,
+                passes: it,
+                leading: Leading {
+                    ritz,
                     passes: it,
-                    leading: Leading {
-                        ritz,
-                        passes: it,
-                        columns: sub.len(),
-                        converged: true,
-                    },
-                    x0: x,
-                    subspace: sub,
-                });
+                    columns: sub.len(),
+                    converged: true,
+                },
+                x0: x.clone(),
+                subspace: sub,
+                floor,
+                scaled_steps: ctl.scaled,
+                halvings: ctl.halvings,
+                unchecked_steps: ctl.unchecked,
+            })
+        };
+        let Some(((dy, dt), sub0, z0, f_end)) = step else {
+            if ok {
+                return done(None, ritz, sub, &ctl);
             }
-            None => {}
-            Some((dy, dt)) => {
-                let damp = if dt.abs() > 0.2 * period {
-                    0.2 * period / dt.abs()
-                } else {
-                    1.0
-                };
-                y.iter_mut().zip(&dy).for_each(|(a, d)| *a += damp * d);
-                period += damp * dt;
-                if !(period.is_finite() && period > 0.0) {
+            continue;
+        };
+        // The round-off floor (step_control): only where the residual stalls.
+        let at_floor = |map: &mut FlowMap| -> Result<Option<f64>> {
+            if !ok || res > FLOOR_CEILING * opts.tol {
+                return Ok(None);
+            }
+            let floor = floor_estimate(map, &basis, &x, period_now, steps, kind, y_norm)?;
+            Ok((res <= FLOOR_FACTOR * floor || round_off_step(&dy, y_norm)).then_some(floor))
+        };
+        if stalled(&history) {
+            if let Some(floor) = at_floor(&mut map)? {
+                return done(Some(floor), ritz, sub, &ctl);
+            }
+        }
+        // The step: period change at most 0.2 T, admissible, backtracked.
+        let x_full = state_at(
+            &basis,
+            &xc,
+            &y.iter().zip(&dy).map(|(a, d)| a + d).collect::<Vec<_>>(),
+        );
+        let dx: Vec<f64> = x_full.iter().zip(&x).map(|(a, b)| a - b).collect();
+        let damp = if dt.abs() > 0.2 * period {
+            0.2 * period / dt.abs()
+        } else {
+            1.0
+        };
+        let adm = to_boundary(&x, &dx, n);
+        if adm < damp {
+            ctl.scaled += 1;
+        }
+        let mut alpha = damp.min(adm);
+        // Natural monotonicity (Deuflhard): the simplified correction at the
+        // trial, with this pass's subspace and tangent, must shrink.
+        let f_norm = norm(&f_ref);
+        let size = |d: &[f64], t: f64| (dot(d, d) + (t * f_norm).powi(2)).sqrt();
+        let full = size(&dy, dt);
+        let (mut first_admissible, mut left) = (None, 0);
+        let mut accepted = false;
+        // A small correction (the local regime) is taken without trial.
+        let local = norm(&dy) <= LOCAL_STEP * y_norm;
+        for h in 0..=MAX_HALVINGS {
+            if local {
+                accepted = true;
+                break;
+            }
+            if h > 0 {
+                alpha *= 0.5;
+                ctl.halvings += 1;
+            }
+            let t_new = period + alpha * dt;
+            if !(t_new.is_finite() && t_new > 0.0) {
+                continue;
+            }
+            let xt: Vec<f64> = x.iter().zip(&dx).map(|(a, d)| a + alpha * d).collect();
+            let Some(rt) = trial_residual(&mut map, &basis, &xt, t_new, steps, kind)? else {
+                left += 1;
+                continue;
+            };
+            first_admissible.get_or_insert(alpha);
+            let (sy, st) = newton_picard_step(&sub0, &z0, &rt, &f_end, &f_ref)?;
+            if size(&sy, st) <= (1.0 - MONOTONICITY * alpha) * full {
+                accepted = true;
+                break;
+            }
+        }
+        if !accepted {
+            if let Some(floor) = at_floor(&mut map)? {
+                return done(Some(floor), ritz, sub, &ctl);
+            }
+            // No fraction passes: the largest admissible one (non-monotone).
+            match first_admissible {
+                Some(a) => {
+                    alpha = a;
+                    ctl.unchecked += 1;
+                }
+                None => {
                     return Err(Error::Invalid(format!(
-                        "Newton-Picard diverged: period {period} s after {it} passes"
-                    )));
+                        "Newton-Picard step leaves the admissible states c > -1 at every fraction down to 2^-{MAX_HALVINGS} ({left} trials; residual {res:.2e} after {it} passes)"
+                    )))
                 }
             }
         }
+        y.iter_mut().zip(&dy).for_each(|(a, d)| *a += alpha * d);
+        period += alpha * dt;
     }
     Err(Error::Invalid(format!(
         "Newton-Picard did not converge in {cap} passes (last residual {last_res:.2e})"
     )))
+}
+
+/// Counts of the step control of one solve.
+#[derive(Default)]
+struct Control {
+    scaled: usize,
+    halvings: usize,
+    unchecked: usize,
 }
 
 /// The Newton–Picard correction `(Δy, δT)` (module docs).

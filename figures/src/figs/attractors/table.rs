@@ -61,6 +61,25 @@ fn orbit_columns(prefix: &str, rows: &[Row], get: fn(&Row) -> &ClassOrbit) -> Ve
         Column::new(name("mean_speed_um_s"), o(&|c| c.mean_speed_um_s)),
         Column::new(name("amplitude_um"), o(&|c| c.position_amplitude_um)),
         Column::new(name("residual"), o(&|c| c.residual)),
+        Column::new(name("residual_floor"), o(&|c| c.residual_floor)),
+        Column::new(
+            name("scaled_steps"),
+            rows.iter()
+                .map(|r| get(r).scaled_steps.map(|v| v as u32))
+                .collect::<Vec<Option<u32>>>(),
+        ),
+        Column::new(
+            name("halvings"),
+            rows.iter()
+                .map(|r| get(r).halvings.map(|v| v as u32))
+                .collect::<Vec<Option<u32>>>(),
+        ),
+        Column::new(
+            name("unchecked_steps"),
+            rows.iter()
+                .map(|r| get(r).unchecked_steps.map(|v| v as u32))
+                .collect::<Vec<Option<u32>>>(),
+        ),
     ]
 }
 
@@ -194,5 +213,31 @@ pub fn switch_entry(r: &Row) -> Value {
         "fig3_mean_speed_um_s": r.cell.mean_speed_um_s,
         "symmetric_orbit": {"status": r.sym.status.label(), "amplitude_um": r.sym.position_amplitude_um, "mean_speed_um_s": r.sym.mean_speed_um_s, "mu_anti": r.sym.mu_anti},
         "antisymmetric_orbit": {"status": r.anti.status.label(), "amplitude_um": r.anti.position_amplitude_um, "mean_speed_um_s": r.anti.mean_speed_um_s, "period_s": r.anti.period_s},
+    })
+}
+
+/// A cell whose verdict is `not_found`: per class not found, its status,
+/// the computed conditioning of the nearest orbit (the reason's last part,
+/// `orbits.rs`) and the first guess's error.
+pub fn not_found_entry(r: &Row) -> Value {
+    let class = |c: &ClassOrbit| {
+        let parts: Vec<&str> = c.reason.split("; ").collect();
+        json!({
+            "status": c.status.label(),
+            "first_error": parts.first().copied().unwrap_or(""),
+            "why": if c.status == super::orbits::Status::NoConvergence {
+                parts.last().copied().unwrap_or("")
+            } else {
+                ""
+            },
+        })
+    };
+    json!({
+        "gamma_kg_s": r.cell.gamma_kg_s,
+        "pe": r.cell.pe,
+        "n": r.cell.n,
+        "fig3_class": r.cell.class.label(),
+        "symmetric_orbit": class(&r.sym),
+        "antisymmetric_orbit": class(&r.anti),
     })
 }
