@@ -17,7 +17,7 @@ targets:
   fig1 fig2 fig3 fig4 fig5 appendix_b bifurcation transition sensitivity
                           one figure             (porodrop figure <name> [flags])
   attractors              Fig. 3 as attractors   (porodrop figure attractors [flags];
-                          not part of `figures`: ~1 h cold, cached)
+                          not part of `figures`: ~27 min CPU cold, cached)
   bench                   benchmarks             (porodrop bench [--quick] [--out DIR])
   report                  the report             (porodrop figure report [flags])
   publish                 copy data/paper/ (figures, report) into the committed paper/

@@ -218,7 +218,7 @@ fn not_found(out: &mut String, s: &serde_json::Value) {
         "**Still not found** ({} cells). Causes by class (the first words of \
          each reason, `not_found_reasons`): {}.\n",
         cells.len(),
-        jtext(s.get("not_found_reasons"))
+        reason_counts(s.get("not_found_reasons"))
     );
     if cells.is_empty() {
         return;
@@ -284,6 +284,29 @@ fn cost(out: &mut String, root: &Path) -> Result<(), FigError> {
         jtext(t.get("target_s")),
     );
     Ok(())
+}
+
+/// `{class: {reason: count}}` as "class: reason … (count); …" (JSON text
+/// if it has another shape).
+fn reason_counts(v: Option<&serde_json::Value>) -> String {
+    let Some(classes) = v.and_then(|v| v.as_object()) else {
+        return jtext(v);
+    };
+    let parts: Vec<String> = classes
+        .iter()
+        .map(|(class, reasons)| {
+            let items: Vec<String> = reasons
+                .as_object()
+                .map(|m| {
+                    m.iter()
+                        .map(|(r, n)| format!("{} … ({})", r.trim_end(), jtext(Some(n))))
+                        .collect()
+                })
+                .unwrap_or_default();
+            format!("{class}: {}", items.join("; "))
+        })
+        .collect();
+    parts.join(". ")
 }
 
 #[cfg(test)]

@@ -282,7 +282,7 @@ impl Tracker {
         base: Point,
         steps: usize,
     ) -> solver::Result<Tracker> {
-        if !symmetric && steps % 2 != 0 {
+        if !symmetric && !steps.is_multiple_of(2) {
             return Err(solver::Error::Invalid(format!(
                 "sensitivity: the half-period map needs an even number of steps, got {steps}"
             )));
