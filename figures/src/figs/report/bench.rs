@@ -211,31 +211,34 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
         },
         met(jget(&s, "fig1_4000s.target_0_2s_met"))
     );
-    // The cold `figures` target: its floor is the Fig. 3 sweep, whose cell
-    // times (from the run that simulated them) are in fig3/timings.json.
+    // The cold `figures` target. A lower bound on its wall time from what
+    // the runs recorded when they computed: the Fig. 3 cells' summed cell
+    // time spread over the 2 cores, plus the sensitivity study's
+    // cold compute time (it runs after the sweep). Every other target only
+    // adds to it, so the bound can show "not met" but never "met".
     let t = read_summary(root, "fig3/timings.json")?;
     let cells = t
         .as_ref()
         .and_then(|t| t.get("sum_of_cell_wall_s_when_simulated"))
         .and_then(|v| v.as_f64());
-    let jobs = t
-        .as_ref()
-        .and_then(|t| t.get("jobs"))
-        .and_then(|v| v.as_f64());
+    let study = read_summary(root, "sensitivity/summary.json")?
+        .and_then(|v| v.get("compute_wall_s").and_then(|x| x.as_f64()));
+    let bound = cells.map(|c| c / 2.0 + study.unwrap_or(0.0));
     let _ = writeln!(
         out,
         "| `cargo xtask figures` cold (warm build) in ≤ 60 s | {} | {} |",
-        match cells {
-            Some(c) => format!(
-                "the Fig. 3 sweep's cells alone took {} s of cell time when simulated, on {} thread(s); at least half that in wall time on the 2 cores of the issue's machine; see `figures/scenes/fig3_scheme_study.md`",
+        match (cells, bound) {
+            (Some(c), Some(b)) => format!(
+                "lower bound {} s: the Fig. 3 cells' {} s of cell time over 2 cores plus the sensitivity study's cold compute time {} s wall (every other target adds to it); measured cold runs and every lever: README (cost) and `figures/scenes/fig3_sweep_speed.md`",
+                fmt_value(b),
                 fmt_value(c),
-                jobs.map(fmt_value).unwrap_or_else(|| "—".into())
+                study.map(fmt_value).unwrap_or_else(|| "— (not run)".into())
             ),
-            None => "not evaluated (no fig3/timings.json)".into(),
+            _ => "not evaluated (no fig3/timings.json)".into(),
         },
-        match cells {
-            Some(c) if c / 2.0 <= 60.0 => "**met** for the sweep's cells on 2 cores",
-            Some(_) => "**not met**",
+        match bound {
+            Some(b) if b > 60.0 => "**not met**",
+            Some(_) => "not decided by the bound (measure a cold run)",
             None => "not evaluated",
         }
     );
