@@ -34,8 +34,8 @@
 
 use super::floquet::Multiplier;
 use super::period_map::FlowMap;
-use super::shooting::MapKind;
-use super::symmetry::{reflect, Basis};
+use super::shooting::{close_map, MapKind};
+use super::symmetry::Basis;
 use crate::error::{Error, Result};
 use crate::linalg::Dense;
 use crate::stability::Symmetry;
@@ -240,25 +240,18 @@ pub fn pass(
         block.extend(basis.from_w(v));
     }
     let mut end = x.to_vec();
-    let h = period_s / steps as f64;
-    let taken = match kind {
-        MapKind::Period => steps,
-        MapKind::HalfReflected => steps / 2,
-    };
-    map.advance(&mut end, h, taken, Some((&mut block, k)), |_, _| {})?;
-    if kind == MapKind::HalfReflected {
-        end = reflect(&end);
-    }
+    close_map(
+        map,
+        &mut end,
+        period_s,
+        steps,
+        kind,
+        Some((&mut block, k)),
+        |_, _| {},
+    )?;
     let z = block
         .chunks_exact(n2)
-        .map(|col| {
-            let c = if kind == MapKind::HalfReflected {
-                reflect(col)
-            } else {
-                col.to_vec()
-            };
-            basis.w_coords(&c)
-        })
+        .map(|col| basis.w_coords(col))
         .collect();
     Ok((end, z))
 }

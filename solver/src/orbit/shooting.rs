@@ -120,6 +120,50 @@ pub(super) struct Eval {
     pub(super) half: Vec<f64>,
 }
 
+/// Apply the map `P` of `kind` to `x` in place: `steps` steps of
+/// `period_s / steps` for [`MapKind::Period`]; `steps / 2` of them, then the
+/// reflection `R`, for [`MapKind::HalfReflected`] (`steps` even). With
+/// `tangent = (block, m)` the `m` column-major `2N` columns become
+/// `DP · block` (reflected too). `observe(k, state)` sees every step's state
+/// before the reflection. The one closing map of the shooting, the
+/// Newton–Picard passes, their step control and the sensitivity study.
+pub fn close_map<F>(
+    map: &mut FlowMap,
+    x: &mut Vec<f64>,
+    period_s: f64,
+    steps: usize,
+    kind: MapKind,
+    mut tangent: Option<(&mut [f64], usize)>,
+    observe: F,
+) -> Result<()>
+where
+    F: FnMut(usize, &[f64]),
+{
+    let n2 = x.len();
+    let h = period_s / steps as f64;
+    let taken = match kind {
+        MapKind::Period => steps,
+        MapKind::HalfReflected => steps / 2,
+    };
+    map.advance(
+        x,
+        h,
+        taken,
+        tangent.as_mut().map(|(b, m)| (&mut **b, *m)),
+        observe,
+    )?;
+    if kind == MapKind::HalfReflected {
+        *x = reflect(x);
+        if let Some((block, _)) = tangent {
+            for col in block.chunks_exact_mut(n2) {
+                let r = reflect(col);
+                col.copy_from_slice(&r);
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Evaluate the map of `kind` at `x` (period `period` s in `steps` steps,
 /// `steps` even), with the projected tangent if `tangent`.
 pub(super) fn evaluate(
@@ -134,11 +178,6 @@ pub(super) fn evaluate(
     let n2 = x.len();
     let nn = n2 / 2;
     let mut end = x.to_vec();
-    let h = period / steps as f64;
-    let taken = match kind {
-        MapKind::Period => steps,
-        MapKind::HalfReflected => steps / 2,
-    };
     let mut block = if tangent { basis.block() } else { Vec::new() };
     let (mut position, mut c_left) = (Vec::with_capacity(steps + 1), Vec::with_capacity(steps + 1));
     // Right-end traces, reflected: `-u(L)` and `c(L)` (the second half of an
@@ -156,17 +195,9 @@ pub(super) fn evaluate(
             half = s.to_vec();
         }
     };
-    if tangent {
-        map.advance(&mut end, h, taken, Some((&mut block, n2)), obs)?;
-    } else {
-        map.advance(&mut end, h, taken, None, obs)?;
-    }
+    let block_arg = tangent.then_some((&mut block[..], n2));
+    close_map(map, &mut end, period, steps, kind, block_arg, obs)?;
     if kind == MapKind::HalfReflected {
-        end = reflect(&end);
-        for col in block.chunks_exact_mut(n2) {
-            let r = reflect(col);
-            col.copy_from_slice(&r);
-        }
         // x(T/2 + t) = R Φ_t(x) + (Φ_{T/2}(x) - R x): the offset is the
         // affine part of u the half-period map leaves (exact symmetries).
         let (off_u, off_c) = (half[0] + x[nn - 1], half[nn] - x[n2 - 1]);

@@ -34,8 +34,8 @@
 //!   tolerance.
 
 use super::period_map::FlowMap;
-use super::shooting::{norm, MapKind};
-use super::symmetry::{reflect, Basis};
+use super::shooting::{close_map, norm, MapKind};
+use super::symmetry::Basis;
 use crate::error::{Error, Result};
 
 /// Largest fraction of a node's distance to `c = -1` one step may cover.
@@ -87,15 +87,7 @@ pub fn residual_vector(
     kind: MapKind,
 ) -> Result<Vec<f64>> {
     let mut end = x.to_vec();
-    let h = period_s / steps as f64;
-    let taken = match kind {
-        MapKind::Period => steps,
-        MapKind::HalfReflected => steps / 2,
-    };
-    map.advance(&mut end, h, taken, None, |_, _| {})?;
-    if kind == MapKind::HalfReflected {
-        end = reflect(&end);
-    }
+    close_map(map, &mut end, period_s, steps, kind, None, |_, _| {})?;
     let diff: Vec<f64> = end.iter().zip(x).map(|(a, b)| a - b).collect();
     Ok(basis.w_coords(&diff))
 }

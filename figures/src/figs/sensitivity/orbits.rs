@@ -45,8 +45,9 @@
 use solver::linalg::{Dense, Lu};
 use solver::model::{Model, Workspace};
 use solver::orbit::period_map::FlowMap;
+use solver::orbit::shooting::{close_map, MapKind};
 use solver::orbit::symmetrise;
-use solver::orbit::symmetry::{reflect, Basis};
+use solver::orbit::symmetry::Basis;
 use solver::scheme::tableau::ars443;
 
 /// Period maps spent so far (process-wide, for cost reports):
@@ -169,30 +170,16 @@ fn map_of(
     count(x[0] == -x[x.len() / 2 - 1], block.is_some());
     let mut end = x.to_vec();
     let mut states = Vec::new();
-    let h = period / steps as f64;
-    let n2 = x.len();
-    let taken = if half { steps / 2 } else { steps };
-    let mut block = block;
-    map.advance(
-        &mut end,
-        h,
-        taken,
-        block.as_mut().map(|(b, m)| (&mut **b, *m)),
-        |_, s| {
-            if trace {
-                states.push(s.to_vec());
-            }
-        },
-    )?;
-    if half {
-        end = reflect(&end);
-        if let Some((b, _)) = block {
-            for col in b.chunks_exact_mut(n2) {
-                let r = reflect(col);
-                col.copy_from_slice(&r);
-            }
+    let kind = if half {
+        MapKind::HalfReflected
+    } else {
+        MapKind::Period
+    };
+    close_map(map, &mut end, period, steps, kind, block, |_, s| {
+        if trace {
+            states.push(s.to_vec());
         }
-    }
+    })?;
     Ok((end, states))
 }
 
