@@ -155,3 +155,84 @@ fn half_period_multipliers_and_newton_picard_on_the_antisymmetric_orbit() {
     assert!(f.trivial_distance <= 1e-6);
     assert!((o.floquet.trivial_distance - f.trivial_distance).abs() <= 1e-8);
 }
+
+/// The round-off floor of the residual includes the period: at N 64 (γ 0,
+/// Pe 11.5, the Fig. 3 cell's step 0.05 s) one unit of round-off in `T`
+/// moves the relative residual by ~1e-9 (the step `h = T / n` re-forms the
+/// implicit stages' inverses), far above what one unit in `x` does, and
+/// Newton–Picard stalls there above its tolerance 1e-10. The orbit is
+/// accepted at that floor (`step_control`), with the estimate carried.
+/// Bounds: the floor's own definition (`FLOOR_FACTOR` 4 times the largest
+/// of four one-ulp samples, never above `FLOOR_CEILING` 100 times the
+/// tolerance); the period-sample bound 1e-11 is two decades below the
+/// measured 1.5e-9 and one above the `x` samples' 7e-13.
+#[test]
+fn the_period_sets_the_round_off_floor_of_an_n64_orbit() {
+    let norm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+    use solver::orbit::step_control::{residual_vector, FLOOR_CEILING, FLOOR_FACTOR};
+    let m = Model::new(Params {
+        pe: 11.5,
+        gamma: 0.0,
+        n: 64,
+        ..Params::default()
+    })
+    .unwrap();
+    let branch = Branch::Antisymmetric;
+    // The simulated approach keeps a slow modulation (7e-5): its
+    // nearly-settled fallback is the guess.
+    let g = guess::from_simulation(&m, branch, 0.025, 4000.0).unwrap();
+    let tol = 1e-10;
+    let opts = ShootingOptions {
+        dt_s: 0.05,
+        tol,
+        max_iterations: 12,
+    };
+    let lopts = LeadingOptions {
+        per_class: 6,
+        max_passes: 12,
+        tol: 1e-6,
+    };
+    let o = solve_leading(&m, branch, &g.x, g.period_s, &opts, &lopts, None).unwrap();
+    let basis = Basis::new(&m);
+    let mut map = FlowMap::new(&m, ars443()).unwrap();
+    let kind = branch.map_kind();
+    let xc: Vec<f64> = (0..2 * m.n())
+        .map(|i| if i < m.n() { 0.0 } else { m.params.c0 })
+        .collect();
+    let dev: Vec<f64> = o.x0.iter().zip(&xc).map(|(a, b)| a - b).collect();
+    let y = norm(&basis.w_coords(&dev));
+    let r0 = residual_vector(&mut map, &basis, &o.x0, o.period_s, o.steps, kind).unwrap();
+    let t1 = o.period_s * (1.0 + f64::EPSILON);
+    let r1 = residual_vector(&mut map, &basis, &o.x0, t1, o.steps, kind).unwrap();
+    let d: Vec<f64> = r1.iter().zip(&r0).map(|(a, b)| a - b).collect();
+    let period_sample = norm(&d) / y;
+    assert!(
+        period_sample > 1e-11,
+        "one ulp of T moves r by {period_sample:.2e}"
+    );
+    assert!(
+        o.residual <= FLOOR_CEILING * tol,
+        "residual {:.2e}",
+        o.residual
+    );
+    if o.residual > tol {
+        let f = o.floor.expect("accepted above tol only at the floor");
+        assert!(
+            o.residual <= FLOOR_FACTOR * f,
+            "{:.2e} vs floor {f:.2e}",
+            o.residual
+        );
+    }
+    // The orbit attracts (leading non-trivial |μ| ≈ 0.33, the Fig. 3 run's
+    // regular motion).
+    let lead = o
+        .leading
+        .ritz
+        .iter()
+        .find(|r| r.multiplier.trivial.is_none())
+        .unwrap();
+    assert!(
+        lead.multiplier.modulus < 1.0 - 10.0 * lead.error,
+        "{lead:?}"
+    );
+}

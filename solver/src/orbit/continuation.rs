@@ -22,6 +22,14 @@
 //! by `growth` (default 1.5) after an easy corrector (the reused Jacobian
 //! sufficed within 10 iterations, or a fresh one within 3) and halves after
 //! a failure.
+//!
+//! [`continue_from`] starts the same predictor–corrector ([`march`]) from
+//! two known orbits of a branch instead of its Hopf point (first tangent
+//! their secant) and can stop at the first fold: where the secant's Pe
+//! component changes sign, the branch has turned back in Pe (a saddle-node
+//! of periodic orbits), located as the vertex of the parabola `Pe(s)`
+//! through the three points around it ([`Fold`]; every run records its
+//! folds).
 
 use super::floquet::Multiplier;
 use super::period_map::FlowMap;
@@ -29,6 +37,7 @@ use super::shooting::{
     close, evaluate, hss_origin, norm, shoot_with, state_at, steps_for, Converged, MapKind,
     ShootingOptions, Shot,
 };
+use super::step_control::{floor_estimate, FLOOR_CEILING, FLOOR_FACTOR};
 use super::symmetry::Basis;
 use super::{Branch, Orbit};
 use crate::error::{Error, Result};
@@ -109,6 +118,8 @@ pub struct BranchRun {
     pub points: Vec<BranchPoint>,
     /// Multipliers leaving the unit circle.
     pub crossings: Vec<Crossing>,
+    /// Where the branch turned in Pe.
+    pub folds: Vec<Fold>,
     /// Why the continuation stopped.
     pub stop: String,
 }
@@ -229,7 +240,19 @@ fn correct(
             + tangent.2 * (pe - prev.2)
             - ds;
         let res = norm(&r) / norm(y).max(f64::MIN_POSITIVE);
-        if res <= opts.tol && ph.abs() < 1e-8 && ar.abs() < 1e-8 {
+        // Near the tolerance, a step that did not halve the residual may
+        // have met its round-off floor (`step_control`; at N 64 the period's
+        // round-off alone moves it by ~1e-9): accepted there, never above
+        // `FLOOR_CEILING` times the tolerance.
+        let at_floor = res > opts.tol
+            && res <= FLOOR_CEILING * opts.tol
+            && res > 0.5 * prev_res
+            && ph.abs() < 1e-8
+            && ar.abs() < 1e-8
+            && res
+                <= FLOOR_FACTOR
+                    * floor_estimate(&mut map, basis, &x, period, steps, kind, norm(y))?;
+        if (res <= opts.tol || at_floor) && ph.abs() < 1e-8 && ar.abs() < 1e-8 {
             let c = Converged {
                 x,
                 period,
@@ -367,11 +390,168 @@ pub fn continue_branch(
     let mut n_phase = basis.w_coords(&im);
     unit(&mut n_phase);
     let m = basis.w_dim();
-    let mut prev = (vec![0.0; m], 1.0, pe_h);
-    let mut tangent = (t_y, 0.0, 0.0);
-    let mut ds = opts.ds0;
+    let start = ArcStart {
+        basis: &basis,
+        before: None,
+        t_ref: t_h,
+        prev: (vec![0.0; m], 1.0, pe_h),
+        tangent: (t_y, 0.0, 0.0),
+        n_phase,
+        ds: opts.ds0,
+    };
+    let (points, crossings, folds, stop) = march(base, branch, start, pe_min, pe_max, opts, false)?;
+    Ok(BranchRun {
+        branch,
+        pe_hopf: pe_h,
+        hopf_period_s: crit.onset_period_s.unwrap_or(t_h),
+        points,
+        crossings,
+        folds,
+        stop,
+    })
+}
+
+/// A known orbit to continue from: its Pe, state `[u (µm); c]` and period (s).
+#[derive(Debug, Clone, Copy)]
+pub struct Known<'a> {
+    /// Péclet number.
+    pub pe: f64,
+    /// State on the orbit.
+    pub x0: &'a [f64],
+    /// Period (s).
+    pub period_s: f64,
+}
+
+/// Continue `branch` for `base` (its `pe` is ignored) from two known orbits
+/// `a`, `b` of it (same `N` and step; consecutive, with a common phase),
+/// in the direction from `a` to `b`, until Pe leaves `[pe_min, pe_max]` or,
+/// with `stop_at_fold`, the branch turns in Pe (a fold of the branch: a
+/// saddle-node of periodic orbits, where a multiplier passes +1 and the
+/// branch goes on *back* in Pe, so that beyond the fold's Pe this branch has
+/// no orbit). The first tangent is the secant from `a` to `b`, the first
+/// step a quarter of their distance; the period scale `T_ref` is `b`'s period.
+/// `pe_hopf` and `hopf_period_s` of the result are NaN (not from a Hopf point).
+#[allow(clippy::too_many_arguments)]
+pub fn continue_from(
+    base: &Params,
+    branch: Branch,
+    a: Known,
+    b: Known,
+    pe_min: f64,
+    pe_max: f64,
+    opts: &ContinuationOptions,
+    stop_at_fold: bool,
+) -> Result<BranchRun> {
+    let model_b = Model::new(Params {
+        pe: b.pe,
+        ..base.clone()
+    })?;
+    let basis = Basis::new(&model_b);
+    let xc = hss_origin(basis.n, base.c0);
+    let coords = |x: &[f64]| {
+        let d: Vec<f64> = x.iter().zip(&xc).map(|(p, q)| p - q).collect();
+        basis.w_coords(&d)
+    };
+    let (ya, yb) = (coords(a.x0), coords(b.x0));
+    let t_ref = b.period_s;
+    let mut t: (Vec<f64>, f64, f64) = (
+        yb.iter().zip(&ya).map(|(p, q)| p - q).collect(),
+        (b.period_s - a.period_s) / t_ref,
+        b.pe - a.pe,
+    );
+    let dist = (norm(&t.0).powi(2) + t.1 * t.1 + t.2 * t.2).sqrt();
+    if !(dist.is_finite() && dist > 0.0) {
+        return Err(Error::Invalid(
+            "continue_from: the two known orbits coincide".into(),
+        ));
+    }
+    t.0.iter_mut().for_each(|v| *v /= dist);
+    t.1 /= dist;
+    t.2 /= dist;
+    let mut n_phase = {
+        let mut map = FlowMap::new(&model_b, ars443())?;
+        let x = state_at(&basis, &xc, &yb);
+        basis.w_coords(&map.rhs(&x)?)
+    };
+    unit(&mut n_phase);
+    let start = ArcStart {
+        basis: &basis,
+        before: Some((-dist, a.pe, a.period_s)),
+        t_ref,
+        prev: (yb, 1.0, b.pe),
+        tangent: t,
+        n_phase,
+        ds: (0.25 * dist).min(opts.ds_max),
+    };
+    let (points, crossings, folds, stop) =
+        march(base, branch, start, pe_min, pe_max, opts, stop_at_fold)?;
+    Ok(BranchRun {
+        branch,
+        pe_hopf: f64::NAN,
+        hopf_period_s: f64::NAN,
+        points,
+        crossings,
+        folds,
+        stop,
+    })
+}
+
+/// Where a branch turns in Pe.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fold {
+    /// Pe of the turning point: the vertex of the parabola `Pe(s)` through
+    /// the three branch points around it (`s` their arclength positions).
+    pub pe: f64,
+    /// Largest Pe among the computed points (the fold lies within a step of it).
+    pub pe_max_point: f64,
+    /// Period of the point with the largest Pe (s).
+    pub period_s: f64,
+}
+
+/// The start of a [`march`]: the previous point `(y, τ, Pe)` with `τ = T /
+/// T_ref`, the unit tangent there, the phase vector and the first step.
+struct ArcStart<'a> {
+    basis: &'a Basis,
+    /// A point of the branch before `prev` (`(s, Pe, T)`, `s < 0`): for a
+    /// fold between `prev` and the first new point.
+    before: Option<(f64, f64, f64)>,
+    t_ref: f64,
+    prev: (Vec<f64>, f64, f64),
+    tangent: (Vec<f64>, f64, f64),
+    n_phase: Vec<f64>,
+    ds: f64,
+}
+
+type Marched = (Vec<BranchPoint>, Vec<Crossing>, Vec<Fold>, String);
+
+/// The predictor–corrector loop shared by [`continue_branch`] and
+/// [`continue_from`] (module docs).
+fn march(
+    base: &Params,
+    branch: Branch,
+    start: ArcStart,
+    pe_min: f64,
+    pe_max: f64,
+    opts: &ContinuationOptions,
+    stop_at_fold: bool,
+) -> Result<Marched> {
+    let ArcStart {
+        basis,
+        before,
+        t_ref: t_h,
+        mut prev,
+        mut tangent,
+        mut n_phase,
+        mut ds,
+    } = start;
     let mut points: Vec<BranchPoint> = Vec::new();
     let mut crossings = Vec::new();
+    let mut folds = Vec::new();
+    // (arclength position, Pe, period) of the start and of every point,
+    // for the fold's parabola.
+    let mut trail: Vec<(f64, f64, f64)> = before.into_iter().collect();
+    trail.push((0.0, prev.2, prev.1 * t_h));
+    let start_known = before.is_some();
     // The last point's Jacobian, reused by the next corrector (chord).
     let mut last_jac: Option<Jac> = None;
     let mut stop = format!("{} points", opts.max_points);
@@ -387,7 +567,7 @@ pub fn continue_branch(
         );
         let res = correct(
             base,
-            &basis,
+            basis,
             t_h,
             (&prev.0, prev.1, prev.2),
             (&tangent.0, tangent.1, tangent.2),
@@ -417,7 +597,7 @@ pub fn continue_branch(
         // Jacobians formed in this corrector besides the closing monodromy.
         let refreshed = c.shot.tangent_maps.saturating_sub(1);
         last_jac = Some(c.jac);
-        let orbit = Orbit::from_shot(&model, &basis, branch, c.shot, "ars443")?;
+        let orbit = Orbit::from_shot(&model, basis, branch, c.shot, "ars443")?;
         // Secant tangent.
         let mut t: (Vec<f64>, f64, f64) = (
             c.y.iter().zip(&prev.0).map(|(a, b)| a - b).collect(),
@@ -428,6 +608,8 @@ pub fn continue_branch(
         t.0.iter_mut().for_each(|v| *v /= s);
         t.1 /= s;
         t.2 /= s;
+        // A fold: Pe went up to `prev` and down from it (or the reverse).
+        let turned = tangent.2 * t.2 < 0.0;
         tangent = t;
         let mut f = {
             let mut map = FlowMap::new(&model, ars443())?;
@@ -444,16 +626,25 @@ pub fn continue_branch(
                     } else {
                         Symmetry::Antisymmetric
                     };
-                    crossings.push(locate(
+                    let at = locate(
                         base,
-                        &basis,
+                        basis,
                         branch,
                         last,
                         &orbit,
                         c.pe,
                         class,
                         &opts.shooting,
-                    )?);
+                    );
+                    match at {
+                        Ok(x) => crossings.push(x),
+                        // From known orbits (the `attractors` rows) the
+                        // branch, not its crossings, is the aim: a crossing
+                        // that cannot be located (its shooting at fixed Pe
+                        // fails) is left out.
+                        Err(_) if start_known => {}
+                        Err(e) => return Err(e),
+                    }
                 }
             }
         }
@@ -476,8 +667,19 @@ pub fn continue_branch(
                 orbit.floquet.trivial_distance
             );
         }
+        let s_now = trail.last().map_or(0.0, |p| p.0) + ds;
+        trail.push((s_now, c.pe, orbit.period_s));
         prev = (c.y, c.tau, c.pe);
         points.push(BranchPoint { pe: c.pe, orbit });
+        if turned && trail.len() >= 3 {
+            let f = fold_of(&trail[trail.len() - 3..]);
+            let pe = f.pe;
+            folds.push(f);
+            if stop_at_fold {
+                stop = format!("fold at Pe = {pe:.5}");
+                break;
+            }
+        }
         if c.pe > pe_max || c.pe < pe_min {
             stop = format!("Pe = {:.4} left [{pe_min}, {pe_max}]", c.pe);
             break;
@@ -488,14 +690,30 @@ pub fn continue_branch(
             ds = (ds * opts.growth).min(opts.ds_max);
         }
     }
-    Ok(BranchRun {
-        branch,
-        pe_hopf: pe_h,
-        hopf_period_s: crit.onset_period_s.unwrap_or(t_h),
-        points,
-        crossings,
-        stop,
-    })
+    Ok((points, crossings, folds, stop))
+}
+
+/// The fold from three `(s, Pe, T)` points whose middle one has the
+/// extreme Pe: the vertex of the parabola through them (Pe at the middle
+/// point if the parabola is degenerate).
+fn fold_of(p: &[(f64, f64, f64)]) -> Fold {
+    let [(s0, p0, _), (s1, p1, t1), (s2, p2, _)] = [p[0], p[1], p[2]];
+    // Divided differences: Pe(s) = p0 + d1 (s - s0) + d2 (s - s0)(s - s1).
+    let d01 = (p1 - p0) / (s1 - s0);
+    let d12 = (p2 - p1) / (s2 - s1);
+    let d2 = (d12 - d01) / (s2 - s0);
+    let pe = if d2.abs() > 0.0 && d2.is_finite() {
+        // dPe/ds = d01 + d2 (2 s - s0 - s1) = 0.
+        let sv = 0.5 * (s0 + s1) - 0.5 * d01 / d2;
+        p0 + d01 * (sv - s0) + d2 * (sv - s0) * (sv - s1)
+    } else {
+        p1
+    };
+    Fold {
+        pe,
+        pe_max_point: p1,
+        period_s: t1,
+    }
 }
 
 /// The leading non-trivial multiplier of `class`.
@@ -577,4 +795,23 @@ fn locate(
         argument_rad: arg,
         period_s: o.period_s,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fold_of;
+
+    #[test]
+    fn fold_is_the_parabola_vertex() {
+        // Pe(s) = 9 - (s - 1.3)^2 sampled at s = 0.5, 1.2, 2.0.
+        let pe = |s: f64| 9.0 - (s - 1.3f64).powi(2);
+        let f = fold_of(&[
+            (0.5, pe(0.5), 1.0),
+            (1.2, pe(1.2), 2.0),
+            (2.0, pe(2.0), 3.0),
+        ]);
+        assert!((f.pe - 9.0).abs() < 1e-12, "{}", f.pe);
+        assert_eq!(f.pe_max_point, pe(1.2));
+        assert_eq!(f.period_s, 2.0);
+    }
 }

@@ -33,7 +33,8 @@
 //! fraction passes, the largest admissible one is taken (counted in
 //! [`LeadingOrbit::unchecked_steps`]; the iteration cap bounds them); where
 //! none is admissible, an error. Where the residual stalls above the
-//! tolerance (three passes without halving it, or no fraction passing) the
+//! tolerance (three passes without halving it, one pass without halving it
+//! within 100 times the tolerance, or no fraction passing) the
 //! orbit is accepted only at the round-off floor of the residual (at most 4
 //! times its estimate, or a correction below `1e3 ε |y|`; never above 100
 //! times the tolerance), and [`LeadingOrbit::floor`] carries the estimate.
@@ -216,7 +217,12 @@ pub fn solve_leading(
             let floor = floor_estimate(map, &basis, &x, period_now, steps, kind, y_norm)?;
             Ok((res <= FLOOR_FACTOR * floor || round_off_step(&dy, y_norm)).then_some(floor))
         };
-        if stalled(&history) {
+        // A pass that did not halve the residual near the tolerance may be
+        // at the floor already: the floor's noise makes a three-pass stall
+        // ([`stalled`]) rare within the pass budget where it is large (the
+        // period samples of `floor_estimate`).
+        let no_progress = matches!(history.as_slice(), [.., a, b] if *b > 0.5 * *a);
+        if stalled(&history) || no_progress {
             if let Some(floor) = at_floor(&mut map)? {
                 return done(Some(floor), ritz, sub, &ctl);
             }

@@ -23,9 +23,19 @@
 //! - **Round-off floor.** The residual of a map evaluated in floating point
 //!   cannot fall below the variation its round-off gives it. That floor is
 //!   estimated as the largest change of the residual vector between the map
-//!   at `x` and at two copies of `x` perturbed in every component by one
-//!   unit of round-off (`±ε |x_i|`, two fixed sign patterns), relative to
-//!   `|y|`. Where the residual stalls (no halving in [`STALL`] passes, or no
+//!   at `(x, T)` and at two copies of `x` perturbed in every component by
+//!   one unit of round-off (`±ε |x_i|`, two fixed sign patterns), and at
+//!   `T (1 ± ε)`, relative to `|y|`. The period samples matter: the period
+//!   enters the map only through the step `h = T / n`, and every new `h`
+//!   re-forms the explicit inverses of the implicit stages `(I - h a_ii L)`
+//!   (`period_map::FlowMap::prepare`), whose round-off (about `ε κ`, `κ`
+//!   their condition number) is drawn afresh. Measured on the antisymmetric
+//!   orbit at γ 0, Pe 11.5, N 64, dt 0.05 s
+//!   (`solver/examples/crossing_probe.rs`): the `x` samples move the
+//!   relative residual by 7.2e-13, one unit of round-off in `T` by
+//!   1.5e-9, and Newton–Picard (and dense Newton with a fresh Jacobian at
+//!   every iteration) stall at 0.5–2.3e-9, above the tolerance 1e-10; at
+//!   dt 0.025 s dense Newton reaches 9.6e-11. Where the residual stalls (no halving in [`STALL`] passes, or no
 //!   step fraction passes the test) above the tolerance, the orbit is
 //!   accepted only if the residual is at most [`FLOOR_FACTOR`] times that
 //!   estimate, or the correction is itself round-off ([`round_off_step`]),
@@ -129,6 +139,12 @@ pub fn floor_estimate(
 ) -> Result<f64> {
     let r0 = residual_vector(map, basis, x, period_s, steps, kind)?;
     let mut floor: f64 = 0.0;
+    let mut sample = |map: &mut FlowMap, xp: &[f64], t: f64| -> Result<()> {
+        let r = residual_vector(map, basis, xp, t, steps, kind)?;
+        let d: Vec<f64> = r.iter().zip(&r0).map(|(a, b)| a - b).collect();
+        floor = floor.max(norm(&d));
+        Ok(())
+    };
     for pattern in [1usize, 2] {
         let xp: Vec<f64> = x
             .iter()
@@ -138,9 +154,13 @@ pub fn floor_estimate(
                 v + s * f64::EPSILON * v.abs()
             })
             .collect();
-        let r = residual_vector(map, basis, &xp, period_s, steps, kind)?;
-        let d: Vec<f64> = r.iter().zip(&r0).map(|(a, b)| a - b).collect();
-        floor = floor.max(norm(&d));
+        sample(map, &xp, period_s)?;
+    }
+    // The period, the other unknown, by one unit of round-off each way: it
+    // enters the map through the step h = T / n, and a new h re-forms the
+    // implicit stages' inverses with new round-off (module docs).
+    for s in [1.0, -1.0] {
+        sample(map, x, period_s * (1.0 + s * f64::EPSILON))?;
     }
     Ok(floor / y_norm.max(f64::MIN_POSITIVE))
 }
