@@ -116,6 +116,7 @@ fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
             n: 48,
             dt_s: 0.1,
             unstable: true,
+            regular: false,
         })
         .collect();
     // The committed scene's settings.
@@ -200,6 +201,7 @@ fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
         mu_error: Some(1e-7),
         steps: None,
         x0: None,
+        fold: (status == Status::BeyondFold).then_some((8.98, 8.5)),
     };
     let statuses = [
         (Status::NotComputed, Status::NotComputed),
@@ -208,6 +210,7 @@ fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
         (Status::Stable, Status::Stable),
         (Status::Unstable, Status::NoBranch),
         (Status::Unstable, Status::NoConvergence),
+        (Status::Unstable, Status::BeyondFold),
     ];
     let rows: Vec<table::Row> = statuses
         .iter()
@@ -248,9 +251,16 @@ fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
             Verdict::Antisymmetric,
             Verdict::Both,
             Verdict::Neither,
-            Verdict::NotFound
+            Verdict::NotFound,
+            Verdict::Neither
         ]
     );
+    // The cell beyond a fold is settled (complete) and listed with its fold.
+    assert!(rows[6].complete && !rows[5].complete);
+    let folds = table::folds(&rows);
+    assert_eq!(folds.as_array().map(|a| a.len()), Some(1));
+    assert_eq!(folds[0]["fold_pe"], 8.98);
+    assert_eq!(folds[0]["cells_beyond"][0]["pe"], rows[6].cell.pe);
     let df = table::frame(&rows).unwrap();
     assert_eq!(df.height(), rows.len());
     let readme = std::fs::read_to_string(
@@ -273,4 +283,132 @@ fn rows_of_every_verdict_make_a_documented_table_and_a_figure() {
         let n = std::fs::metadata(stem.with_extension(ext)).unwrap().len();
         assert!(n > 1000, "{ext}: {n} bytes");
     }
+}
+
+/// The antisymmetric branch at γ 0 (N 48, dt 0.1 s, the Fig. 3 cells'
+/// resolution) ends at a fold between Pe 8.5 and 9: Newton–Picard follows
+/// it to Pe 8.5 and fails at Pe 9, where the row's cell is `beyond_fold`.
+/// What makes it a fold (a saddle-node of periodic orbits), checked on the
+/// continuation itself: the branch turns back in Pe (points on both sides
+/// of the turn at nearly the same Pe, different orbits), and across the
+/// turn exactly one real multiplier passes +1 (the orbit after it has one
+/// more unstable multiplier than the last one before it, and the
+/// nearest-to-1 multiplier there is real and positive). About 50 s.
+#[test]
+fn the_antisymmetric_branch_at_gamma_0_ends_at_a_fold_below_pe_9() {
+    use solver::orbit::continuation::{continue_from, ContinuationOptions, Known};
+    use solver::orbit::shooting::ShootingOptions;
+    // The row from its first cell above the Hopf point (the chain starts
+    // there by a simulated approach).
+    let cells: Vec<RowCell> = [5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5, 9.0]
+        .iter()
+        .map(|&pe| RowCell {
+            pe,
+            n: 48,
+            dt_s: 0.1,
+            unstable: true,
+            regular: false,
+        })
+        .collect();
+    let nw = figures::figs::attractors::Config::load().unwrap().orbit;
+    let anti = row_class(0.0, Branch::Antisymmetric, &cells, &nw);
+    for o in &anti[5..7] {
+        assert_eq!(o.status, Status::Stable, "{:?}", o.reason);
+    }
+    assert_eq!(anti[7].status, Status::BeyondFold, "{}", anti[7].reason);
+    let (fold_pe, from) = anti[7].fold.unwrap();
+    assert!(fold_pe > 8.5 && fold_pe < 9.0, "fold at {fold_pe}");
+    assert_eq!(from, 8.5);
+    // The continuation the verdict rests on, re-run and read.
+    let known = |o: &figures::figs::attractors::orbits::ClassOrbit, pe: f64| {
+        (pe, o.x0.clone().unwrap(), o.period_s.unwrap())
+    };
+    let (a, b) = (known(&anti[5], 8.0), known(&anti[6], 8.5));
+    let opts = ContinuationOptions {
+        shooting: ShootingOptions {
+            max_iterations: 20,
+            ..nw.shooting(0.1)
+        },
+        ds0: 0.0,
+        ds_max: f64::INFINITY,
+        ds_min: 1e-3,
+        max_points: 40,
+        growth: 1.5,
+    };
+    let base = solver::Params {
+        gamma: 0.0,
+        pe: 8.5,
+        n: 48,
+        ..solver::Params::default()
+    };
+    let run = continue_from(
+        &base,
+        Branch::Antisymmetric,
+        Known {
+            pe: a.0,
+            x0: &a.1,
+            period_s: a.2,
+        },
+        Known {
+            pe: b.0,
+            x0: &b.1,
+            period_s: b.2,
+        },
+        8.0,
+        9.0,
+        &opts,
+        true,
+    )
+    .unwrap();
+    assert_eq!(run.folds.len(), 1, "{}", run.stop);
+    assert!((run.folds[0].pe - fold_pe).abs() < 1e-12);
+    // The last three points: rising, the extreme (at the turn, on either
+    // side of the fold), falling; the fold lies between the first and the
+    // third.
+    let pts = &run.points;
+    let k = pts.len();
+    assert!(k >= 3, "{}", run.stop);
+    let (before, top, after) = (&pts[k - 3], &pts[k - 2], &pts[k - 1]);
+    assert!(before.pe < top.pe && after.pe < top.pe, "a turn in Pe");
+    assert!(fold_pe >= before.pe.max(after.pe) && (fold_pe - top.pe).abs() < top.pe - after.pe);
+    let unstable = |o: &solver::orbit::Orbit| {
+        o.floquet
+            .multipliers
+            .iter()
+            .filter(|m| m.trivial.is_none() && m.modulus > 1.0)
+            .count()
+    };
+    assert_eq!(
+        unstable(&after.orbit),
+        unstable(&before.orbit) + 1,
+        "before {:?}\nafter {:?}",
+        before
+            .orbit
+            .floquet
+            .multipliers
+            .iter()
+            .filter(|m| m.modulus > 0.5)
+            .collect::<Vec<_>>(),
+        after
+            .orbit
+            .floquet
+            .multipliers
+            .iter()
+            .filter(|m| m.modulus > 0.5)
+            .collect::<Vec<_>>()
+    );
+    let nearest = after
+        .orbit
+        .floquet
+        .multipliers
+        .iter()
+        .filter(|m| m.trivial.is_none())
+        .min_by(|p, q| {
+            (p.modulus - 1.0)
+                .abs()
+                .partial_cmp(&(q.modulus - 1.0).abs())
+                .unwrap()
+        })
+        .unwrap();
+    assert!(nearest.im == 0.0 && nearest.re > 0.0, "{nearest:?}");
 }

@@ -153,6 +153,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
                 n: r.n as usize,
                 dt_s: r.dt_s,
                 unstable: r.class != fig3::Class::Hss,
+                regular: r.class == fig3::Class::Regular,
             })
             .collect()
     };
@@ -287,6 +288,14 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     numbers.extend(p65.numbers.clone());
     extra.insert("cross_table".into(), table::cross_table(&rows));
     extra.insert("not_found_reasons".into(), table::reasons(&rows));
+    extra.insert("folds".into(), table::folds(&rows));
+    numbers.insert(
+        "count_beyond_fold".into(),
+        rows.iter()
+            .flat_map(|r| [&r.sym, &r.anti])
+            .filter(|c| c.status == orbits::Status::BeyondFold)
+            .count() as f64,
+    );
     extra.insert(
         "not_found_cells".into(),
         serde_json::Value::Array(

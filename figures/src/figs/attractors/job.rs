@@ -30,7 +30,10 @@ pub struct RowRun {
 pub fn job_key(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> String {
     let mut parts = format!("gamma {gamma:e} branch {}\n{nw:?}\n", branch.name());
     for c in cells {
-        parts.push_str(&format!("{:e} {} {:e} {}\n", c.pe, c.n, c.dt_s, c.unstable));
+        parts.push_str(&format!(
+            "{:e} {} {:e} {} {}\n",
+            c.pe, c.n, c.dt_s, c.unstable, c.regular
+        ));
     }
     fig3::solver_keyed_hash(
         "porodrop attractors row v1",

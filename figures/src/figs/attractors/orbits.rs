@@ -27,7 +27,18 @@
 //!    point, the first cell of a new band whose regridded guess failed,
 //!    every cell after a failure). Where two orbits of a class coexist it
 //!    finds the attracting one;
-//! 6. `hopf_continuation`: pseudo-arclength continuation from the Hopf point
+//! 6. `arclength`: pseudo-arclength continuation ([`continue_from`], dense)
+//!    from the chain's last two orbits (across a band change regridded to
+//!    the cell's nodes and solved there at their own Pe) towards the cell's
+//!    Pe, stopped at the first fold; if it reaches the cell, Newton–Picard
+//!    there from the two continuation points around it. If the branch turns
+//!    back in Pe below the cell (a fold: a saddle-node of periodic orbits),
+//!    the cell is `beyond_fold` for this class: the branch the row follows
+//!    has no orbit there (another, disconnected orbit of the class is not
+//!    excluded; the simulated approach is still tried first). Later cells
+//!    of the row at the same `N` beyond the fold, while the chain has not
+//!    moved, skip the chain guesses and the continuation;
+//! 7. `hopf_continuation`: pseudo-arclength continuation from the Hopf point
 //!    at the cell's `N` ([`continue_branch`], dense: ~30–60 s CPU, stopped as
 //!    soon as the branch passes the cell's Pe), then Newton–Picard at the
 //!    cell's Pe from the last point: the orbit born at the Hopf point, also
@@ -52,7 +63,7 @@
 //! resolution would approach.
 
 use serde::{Deserialize, Serialize};
-use solver::orbit::continuation::{continue_branch, ContinuationOptions};
+use solver::orbit::continuation::{continue_branch, continue_from, ContinuationOptions, Known};
 use solver::orbit::leading::{LeadingOptions, Subspace};
 use solver::orbit::period_map::FlowMap;
 use solver::orbit::shooting::ShootingOptions;
@@ -71,6 +82,10 @@ pub enum Status {
     NoBranch,
     /// Newton did not converge from any guess.
     NoConvergence,
+    /// The branch followed along the row turns back at a fold (a
+    /// saddle-node of periodic orbits) below the cell's Pe, computed by
+    /// pseudo-arclength continuation: this branch has no orbit here.
+    BeyondFold,
     /// Found, some non-trivial `|μ| >= 1`.
     Unstable,
     /// Found, every non-trivial `|μ| < 1`.
@@ -84,6 +99,7 @@ impl Status {
             Status::NotComputed => "not_computed",
             Status::NoBranch => "no_branch",
             Status::NoConvergence => "no_convergence",
+            Status::BeyondFold => "beyond_fold",
             Status::Unstable => "unstable",
             Status::Stable => "stable",
         }
@@ -98,7 +114,7 @@ pub struct ClassOrbit {
     /// Why not found (empty when found).
     pub reason: String,
     /// The guess Newton converged from: `extrapolated`, `neighbour`,
-    /// `regridded`, `bridged`, `simulation`, `hopf_continuation`.
+    /// `regridded`, `bridged`, `simulation`, `arclength`, `hopf_continuation`.
     pub seed: String,
     /// What decided the stability: `leading` (Ritz values with their
     /// estimates) or `dense` (the full spectrum, where the leading one was
@@ -149,6 +165,10 @@ pub struct ClassOrbit {
     /// The state `[u (µm); c]` on the orbit (for seeded runs; not in the Parquet file).
     #[serde(default)]
     pub x0: Option<Vec<f64>>,
+    /// `beyond_fold`: the fold's Pe and the Pe of the orbit the continuation
+    /// started from (not in the Parquet file; the summary lists them).
+    #[serde(default)]
+    pub fold: Option<(f64, f64)>,
 }
 
 impl ClassOrbit {
@@ -175,6 +195,7 @@ impl ClassOrbit {
             unchecked_steps: None,
             steps: None,
             x0: None,
+            fold: None,
         }
     }
 
@@ -195,6 +216,11 @@ pub struct RowCell {
     pub dt_s: f64,
     /// Whether the HSS is unstable (else nothing is computed).
     pub unstable: bool,
+    /// Whether Fig. 3 classes the cell regular: its run settles on a
+    /// periodic back-and-forth motion, which the antisymmetric class's
+    /// simulated approach (the same dynamics at half the step) then finds;
+    /// there it is tried outside the per-band budget.
+    pub regular: bool,
 }
 
 /// Newton settings of the orbit search (`[orbit]` of `figures/scenes/attractors.toml`).
@@ -360,6 +386,7 @@ fn found(model: &Model, lo: &LeadingOrbit, seed: &str, nw: &Newton) -> ClassOrbi
         unchecked_steps: Some(lo.unchecked_steps),
         steps: Some(lo.steps),
         x0: Some(lo.x0.clone()),
+        fold: None,
     };
     out.status = match lo.leading.stable() {
         Some(true) => Status::Stable,
@@ -529,6 +556,158 @@ fn from_hopf(cx: &CellCtx) -> Result<LeadingOrbit, solver::Error> {
     cx.solve(&last.orbit.x0, last.orbit.period_s, None)
 }
 
+/// What the continuation from the chain's last two orbits gave.
+enum Arclength {
+    /// The branch reached the cell's Pe: Newton–Picard there converged.
+    Reached(LeadingOrbit),
+    /// The branch turned back in Pe at this fold below the cell's Pe.
+    Folded(Fold),
+}
+
+/// A fold of a row's branch: where it turned and from which orbit the
+/// continuation started.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Fold {
+    /// Nodes of the continuation.
+    n: usize,
+    /// Pe of the chain's last orbit the continuation started from.
+    from_pe: f64,
+    /// Pe of the fold.
+    pe: f64,
+    /// Period at the fold's nearest computed point (s).
+    period_s: f64,
+}
+
+impl Fold {
+    fn reason(&self, branch: Branch) -> String {
+        format!(
+            "the {} branch continued by pseudo-arclength from its orbits at Pe {} (N {}) turns back at a fold at Pe {:.4} (period {:.2} s): this branch has no orbit beyond it",
+            branch.name(),
+            self.from_pe,
+            self.n,
+            self.pe,
+            self.period_s
+        )
+    }
+}
+
+/// The `arclength` guess: pseudo-arclength continuation
+/// ([`continue_from`], dense Jacobians, chord corrector) from the chain's
+/// last two orbits (across a band change first regridded to the cell's
+/// nodes and solved there at their own Pe) towards the cell's Pe, stopped
+/// at the first fold. Where Newton–Picard fails from the neighbours it tells a
+/// branch that ends (turns back) from one that goes on: at a fold the
+/// orbit that Newton–Picard follows merges with another and both vanish,
+/// and natural continuation in Pe cannot pass it. If the branch reaches the
+/// cell's Pe, Newton–Picard there from the interpolation of the two points
+/// around it.
+fn arclength(cx: &CellCtx) -> Result<Arclength, solver::Error> {
+    let (cell, nw, chain) = (cx.cell, cx.nw, cx.chain);
+    let (a, b) = match chain {
+        [.., a, b] => (a, b),
+        _ => {
+            return Err(solver::Error::Invalid(format!(
+                "not tried (needs two orbits along the row, has {})",
+                chain.len()
+            )))
+        }
+    };
+    // Across a band change: both orbits on the cell's nodes, each solved at
+    // its own Pe with the cell's step (a change of resolution only).
+    let on_cell = |p: &Prev| -> Result<(Vec<f64>, f64), solver::Error> {
+        if p.n == cell.n {
+            return Ok((p.x0.clone(), p.period_s));
+        }
+        let from = Model::new(params(cx.gamma, p.pe, p.n))?;
+        let at = Model::new(params(cx.gamma, p.pe, cell.n))?;
+        let o = cx.solve_at(&at, &regrid(&from, &at, &p.x0), p.period_s, None)?;
+        Ok((o.x0, o.period_s))
+    };
+    let regridded = b.n != cell.n;
+    let (xa, ta) = on_cell(a)?;
+    let (xb, tb) = on_cell(b)?;
+    let opts = ContinuationOptions {
+        shooting: ShootingOptions {
+            max_iterations: nw.max_iterations.max(20),
+            ..nw.shooting(cell.dt_s)
+        },
+        // `continue_from` starts with a quarter of the chain's secant and
+        // grows to at most the whole secant (one grid step in Pe).
+        ds0: 0.0,
+        ds_max: secant_length((&xa, ta, a.pe), (&xb, tb, b.pe)),
+        ds_min: 1e-3,
+        // Across a band the dense tangents are N 64's (measured ~3x N 48's).
+        max_points: if regridded { 15 } else { 40 },
+        growth: 1.5,
+    };
+    // Back by a whole step past the start: the branch has turned.
+    let pe_min = b.pe - (cell.pe - b.pe).abs();
+    let run = continue_from(
+        &params(cx.gamma, b.pe, cell.n),
+        cx.branch,
+        Known {
+            pe: a.pe,
+            x0: &xa,
+            period_s: ta,
+        },
+        Known {
+            pe: b.pe,
+            x0: &xb,
+            period_s: tb,
+        },
+        pe_min,
+        cell.pe,
+        &opts,
+        true,
+    )?;
+    if let Some(f) = run.folds.first().filter(|f| f.pe < cell.pe) {
+        return Ok(Arclength::Folded(Fold {
+            n: cell.n,
+            from_pe: b.pe,
+            pe: f.pe,
+            period_s: f.period_s,
+        }));
+    }
+    let pts = &run.points;
+    let Some(j) = pts.iter().position(|p| p.pe >= cell.pe) else {
+        return Err(solver::Error::Invalid(format!(
+            "continuation did not reach Pe {}: {}",
+            cell.pe, run.stop
+        )));
+    };
+    // The two points around the cell's Pe (the chain's last orbit before the first).
+    let (x_lo, t_lo, pe_lo) = match j {
+        0 => (xb.as_slice(), tb, b.pe),
+        _ => (
+            pts[j - 1].orbit.x0.as_slice(),
+            pts[j - 1].orbit.period_s,
+            pts[j - 1].pe,
+        ),
+    };
+    let hi = &pts[j];
+    let w = if hi.pe > pe_lo {
+        (cell.pe - pe_lo) / (hi.pe - pe_lo)
+    } else {
+        1.0
+    };
+    let x: Vec<f64> = x_lo
+        .iter()
+        .zip(&hi.orbit.x0)
+        .map(|(p, q)| p + w * (q - p))
+        .collect();
+    let t = t_lo + w * (hi.orbit.period_s - t_lo);
+    Ok(Arclength::Reached(cx.solve(&x, t, None)?))
+}
+
+/// Length of the secant between two orbits `(x0, T, Pe)` in the
+/// continuation's coordinates `(y, T / T_b, Pe)` (an upper bound on its
+/// steps: one grid step in Pe).
+fn secant_length(a: (&[f64], f64, f64), b: (&[f64], f64, f64)) -> f64 {
+    let dy2: f64 = a.0.iter().zip(b.0).map(|(p, q)| (p - q).powi(2)).sum();
+    let dt = (b.1 - a.1) / b.1;
+    (dy2 + dt * dt + (b.2 - a.2).powi(2)).sqrt()
+}
+
 /// Sub-steps in Pe of the `bridged` guess.
 const BRIDGE_SUBSTEPS: usize = 4;
 
@@ -620,36 +799,58 @@ impl Budget {
     }
 }
 
-/// Solve one cell from the guesses in order (module docs); the orbit and
-/// its seed, or every guess's error.
-fn solve_cell(
-    cx: &CellCtx,
-    pe_hopf: f64,
-    budget: &mut Budget,
-) -> Result<(LeadingOrbit, &'static str), String> {
+/// What one cell's search gave.
+enum Outcome {
+    /// An orbit, and the guess it converged from.
+    Found(LeadingOrbit, &'static str),
+    /// No orbit: the row's branch turned back at this fold below the cell's
+    /// Pe; the other guesses' errors.
+    Beyond(Fold, String),
+    /// No orbit: every guess's error.
+    Failed(String),
+}
+
+/// Solve one cell from the guesses in order (module docs). `fold` is the
+/// fold of this class's branch found along the row so far: where it lies
+/// below the cell's Pe at the cell's `N` and the chain has not moved since,
+/// the guesses from the chain (which follow that branch) are not tried.
+fn solve_cell(cx: &CellCtx, pe_hopf: f64, budget: &mut Budget, fold: &mut Option<Fold>) -> Outcome {
     let (cell, chain) = (cx.cell, cx.chain);
     let mut errors = Vec::new();
-    match chain_guesses(cx) {
-        Ok(gs) => {
-            for (x, t, start, how) in gs {
-                match cx.solve(&x, t, start) {
-                    Ok(o) => return Ok((o, how)),
-                    Err(e) => errors.push(format!("{how}: {e}")),
+    let known_fold = fold.filter(|f| {
+        f.n == cell.n && f.pe < cell.pe && chain.last().is_some_and(|p| p.pe == f.from_pe)
+    });
+    if let Some(f) = known_fold {
+        errors.push(format!(
+            "extrapolated, neighbour, bridged, arclength: not tried (the chain's branch folds at Pe {:.4})",
+            f.pe
+        ));
+    } else {
+        match chain_guesses(cx) {
+            Ok(gs) => {
+                for (x, t, start, how) in gs {
+                    match cx.solve(&x, t, start) {
+                        Ok(o) => return Outcome::Found(o, how),
+                        Err(e) => errors.push(format!("{how}: {e}")),
+                    }
                 }
             }
+            Err(e) => errors.push(format!("chain: {e}")),
         }
-        Err(e) => errors.push(format!("chain: {e}")),
-    }
-    if !chain.is_empty() {
-        match bridged(cx) {
-            Ok(o) => return Ok((o, "bridged")),
-            Err(e) => errors.push(format!("bridged: {e}")),
+        if !chain.is_empty() {
+            match bridged(cx) {
+                Ok(o) => return Outcome::Found(o, "bridged"),
+                Err(e) => errors.push(format!("bridged: {e}")),
+            }
         }
     }
-    if budget.simulations(cell.n) < MAX_SIMULATIONS {
-        budget.used.push((cell.n, false));
+    let own_run = cell.regular && cx.branch == Branch::Antisymmetric;
+    if own_run || budget.simulations(cell.n) < MAX_SIMULATIONS {
+        if !own_run {
+            budget.used.push((cell.n, false));
+        }
         match from_simulation(cx) {
-            Ok(o) => return Ok((o, "simulation")),
+            Ok(o) => return Outcome::Found(o, "simulation"),
             Err(e) => errors.push(format!("simulation: {e}")),
         }
     } else {
@@ -658,27 +859,38 @@ fn solve_cell(
             cell.n
         ));
     }
+    if let Some(f) = known_fold {
+        return Outcome::Beyond(f, errors.join("; "));
+    }
+    match arclength(cx) {
+        Ok(Arclength::Reached(o)) => return Outcome::Found(o, "arclength"),
+        Ok(Arclength::Folded(f)) => {
+            *fold = Some(f);
+            return Outcome::Beyond(f, errors.join("; "));
+        }
+        Err(e) => errors.push(format!("arclength: {e}")),
+    }
     if cell.pe - pe_hopf > MAX_HOPF_DISTANCE {
         errors.push(format!(
             "hopf_continuation: not tried (Pe {} is {:.2} above the Hopf point, more than {MAX_HOPF_DISTANCE}: minutes of dense continuation)",
             cell.pe,
             cell.pe - pe_hopf
         ));
-        return Err(errors.join("; "));
+        return Outcome::Failed(errors.join("; "));
     }
     if budget.hopf_tried(cell.n) {
         errors.push(format!(
             "hopf_continuation: not tried (tried once at N {})",
             cell.n
         ));
-        return Err(errors.join("; "));
+        return Outcome::Failed(errors.join("; "));
     }
     budget.used.push((cell.n, true));
     match from_hopf(cx) {
-        Ok(o) => Ok((o, "hopf_continuation")),
+        Ok(o) => Outcome::Found(o, "hopf_continuation"),
         Err(e) => {
             errors.push(format!("hopf_continuation: {e}"));
-            Err(errors.join("; "))
+            Outcome::Failed(errors.join("; "))
         }
     }
 }
@@ -689,6 +901,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
     let mut chain: Vec<Prev> = Vec::new();
     let mut hopf: Vec<(usize, Option<f64>)> = Vec::new();
     let mut budget = Budget::default();
+    let mut fold: Option<Fold> = None;
     for cell in cells {
         if !cell.unstable {
             out.push(ClassOrbit::missing(
@@ -730,7 +943,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
             chain: &chain,
             nw,
         };
-        let got = solve_cell(&cx, pe_h, &mut budget);
+        let got = solve_cell(&cx, pe_h, &mut budget, &mut fold);
         if std::env::var_os("PORODROP_ATTRACTORS_DEBUG").is_some() {
             eprintln!(
                 "attractors: γ {gamma:e} {} Pe {} N {}: {} ({:.1} s)",
@@ -738,14 +951,15 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                 cell.pe,
                 cell.n,
                 match &got {
-                    Ok((_, how)) => how.to_string(),
-                    Err(e) => e.clone(),
+                    Outcome::Found(_, how) => how.to_string(),
+                    Outcome::Beyond(f, e) => format!("{}; {e}", f.reason(branch)),
+                    Outcome::Failed(e) => e.clone(),
                 },
                 t0.elapsed().as_secs_f64()
             );
         }
         match got {
-            Ok((o, how)) => {
+            Outcome::Found(o, how) => {
                 out.push(found(&model, &o, how, nw));
                 if chain.last().is_some_and(|p| p.n != cell.n) {
                     chain.clear();
@@ -755,7 +969,14 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                     chain.remove(0);
                 }
             }
-            Err(reason) => {
+            Outcome::Beyond(f, others) => out.push(ClassOrbit {
+                fold: Some((f.pe, f.from_pe)),
+                ..ClassOrbit::missing(
+                    Status::BeyondFold,
+                    format!("{}; {others}", f.reason(branch)),
+                )
+            }),
+            Outcome::Failed(reason) => {
                 // Lever c: the computed conditioning of the nearest orbit.
                 let why = match chain.last() {
                     Some(p) => p.conditioning(),

@@ -197,6 +197,35 @@ pub fn reasons(rows: &[Row]) -> Value {
     json!(t)
 }
 
+/// The folds found along the rows: per (γ, class) the fold's Pe, the Pe
+/// the continuation started from, and the cells beyond it (with their Fig. 3
+/// class), in row order.
+pub fn folds(rows: &[Row]) -> Value {
+    let mut out: Vec<Value> = Vec::new();
+    let mut seen: BTreeMap<(u64, &str, u64), usize> = BTreeMap::new();
+    for r in rows {
+        for (name, c) in [("symmetric", &r.sym), ("antisymmetric", &r.anti)] {
+            let Some((pe, from)) = c.fold else { continue };
+            let key = (r.cell.gamma_kg_s.to_bits(), name, pe.to_bits());
+            let i = *seen.entry(key).or_insert_with(|| {
+                out.push(json!({
+                    "gamma_kg_s": r.cell.gamma_kg_s,
+                    "branch": name,
+                    "n": r.cell.n,
+                    "fold_pe": pe,
+                    "from_pe": from,
+                    "cells_beyond": [],
+                }));
+                out.len() - 1
+            });
+            if let Some(a) = out[i]["cells_beyond"].as_array_mut() {
+                a.push(json!({"pe": r.cell.pe, "fig3_class": r.cell.class.label()}));
+            }
+        }
+    }
+    Value::Array(out)
+}
+
 /// A switching cell: the window's numbers beside its attractors'.
 pub fn switch_entry(r: &Row) -> Value {
     let w = r.window.as_ref();
@@ -225,10 +254,10 @@ pub fn not_found_entry(r: &Row) -> Value {
         json!({
             "status": c.status.label(),
             "first_error": parts.first().copied().unwrap_or(""),
-            "why": if c.status == super::orbits::Status::NoConvergence {
-                parts.last().copied().unwrap_or("")
-            } else {
-                ""
+            "why": match c.status {
+                super::orbits::Status::NoConvergence => parts.last().copied().unwrap_or(""),
+                super::orbits::Status::BeyondFold => parts.first().copied().unwrap_or(""),
+                _ => "",
             },
         })
     };

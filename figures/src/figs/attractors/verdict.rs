@@ -13,7 +13,8 @@ pub enum Verdict {
     Antisymmetric,
     /// Both are stable: bistable.
     Both,
-    /// Both classes settled (found unstable or no branch) and neither stable.
+    /// Both classes settled (found unstable, no branch, or beyond a fold of
+    /// the branch followed along the row) and neither stable.
     Neither,
     /// Neither found stable and at least one branch that should exist not found.
     NotFound,
@@ -46,7 +47,7 @@ impl Verdict {
 fn settled(c: &ClassOrbit) -> bool {
     matches!(
         c.status,
-        Status::Stable | Status::Unstable | Status::NoBranch
+        Status::Stable | Status::Unstable | Status::NoBranch | Status::BeyondFold
     )
 }
 

@@ -47,8 +47,9 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
          leading Floquet multipliers per symmetry class. Verdict: `symmetric` \
          (a stable non-moving oscillation), `antisymmetric` (stable regular \
          motion), `both` (bistable), `neither` (both classes found unstable or \
-         without branch), `not_found` (Newton–Picard failed from every guess \
-         for a class that should exist). Data: `data/attractors/attractors.parquet`.\n"
+         without branch, or beyond a fold of the branch followed along the row), \
+         `not_found` (Newton–Picard failed from every guess for a class that \
+         should exist). Data: `data/attractors/attractors.parquet`.\n"
     );
     counts(out, &s);
     cross_table(out, &s);
@@ -64,6 +65,7 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
              (`figures/src/figs/attractors/persist.rs`). {t}\n"
         );
     }
+    folds(out, &s);
     not_found(out, &s);
     cost(out, root)?;
     Ok(())
@@ -245,6 +247,55 @@ fn not_found(out: &mut String, s: &serde_json::Value) {
             jtext(jget(c, "symmetric_orbit.status")),
             jtext(jget(c, "antisymmetric_orbit.status")),
             why.join("; ")
+        );
+    }
+    let _ = writeln!(out);
+}
+
+/// The branches that end at a fold along a row (`beyond_fold` cells).
+fn folds(out: &mut String, s: &serde_json::Value) {
+    let list = s
+        .get("folds")
+        .and_then(|v| v.as_array())
+        .cloned()
+        .unwrap_or_default();
+    if list.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "**Branches that end at a fold** ({} class-cells `beyond_fold`; \
+         `figures/src/figs/attractors/orbits.rs`, guess `arclength`): where \
+         Newton–Picard failed from the row's neighbours, pseudo-arclength \
+         continuation from the last two orbits found (`solver::orbit::continuation::continue_from`) \
+         shows the branch turning back in Pe: a saddle-node of periodic orbits, \
+         beyond which the branch the row follows has no orbit. Each cell beyond \
+         it is settled for that class (an orbit of the class on another, \
+         disconnected branch is not excluded).\n\n\
+         | γ (kg/s) | class | N | continued from Pe | fold at Pe | cells beyond (Fig. 3 class) |\n|---|---|---|---|---|---|",
+        num(s, "count_beyond_fold")
+    );
+    for f in &list {
+        let cells: Vec<String> = f
+            .get("cells_beyond")
+            .and_then(|v| v.as_array())
+            .map(|a| {
+                a.iter()
+                    .map(|c| format!("{} ({})", jtext(c.get("pe")), jtext(c.get("fig3_class"))))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} |",
+            jtext(f.get("gamma_kg_s")),
+            jtext(f.get("branch")),
+            jtext(f.get("n")),
+            jtext(f.get("from_pe")),
+            f.get("fold_pe")
+                .and_then(|v| v.as_f64())
+                .map_or("—".into(), |p| format!("{p:.4}")),
+            cells.join(", ")
         );
     }
     let _ = writeln!(out);
