@@ -1,6 +1,11 @@
 //! Upward crossings of `c(0) - c(L)` of a simulated approach (as
-//! `solver::orbit::guess::from_simulation` sees them): `cargo run -p
-//! porodrop-solver --example crossing_probe -- PE GAMMA N DT T_END`.
+//! `solver::orbit::guess::from_simulation` sees them), then Newton–Picard
+//! at the cell's step from its end, the round-off floor of the residual
+//! (state and period samples) and the drift of repeated maps:
+//! `cargo run -p porodrop-solver --example crossing_probe -- PE GAMMA N DT
+//! T_END [CELL_DT]` (`TOL=` the Newton tolerance, `DENSE=1` the dense
+//! spectrum, `SMOOTH=T_MAP` the smoothness of the map over `T_MAP` s at
+//! the cell's step from the simulated state).
 use solver::initial::Perturbation;
 use solver::orbit::period_map::FlowMap;
 use solver::scheme::tableau::ars443;
@@ -67,6 +72,9 @@ fn main() {
             hi - lo,
             (hi - lo) / hi
         );
+    }
+    if let Some(t_map) = std::env::var("SMOOTH").ok().and_then(|v| v.parse().ok()) {
+        smoothness(&mut map, &x, arg(6, 0.05), t_map);
     }
     let period = (cr[k - 1].0 - cr[k - 9].0) / 8.0;
     println!("period guess {period}");
@@ -200,5 +208,49 @@ fn main() {
                 Err(e) => println!("dense failed: {e} ({:.1} s)", t1.elapsed().as_secs_f64()),
             }
         }
+    }
+}
+
+/// Smoothness of the map over `t_map` at `x` (fixed step `dt`): second
+/// differences `|Φ(x + h d) + Φ(x - h d) - 2 Φ(x)|` against `h` (smooth:
+/// ∝ h², a kink: ∝ h, round-off: flat).
+fn smoothness(map: &mut FlowMap, x: &[f64], dt: f64, t_map: f64) {
+    let steps = (t_map / dt) as usize;
+    let phi = |map: &mut FlowMap, x0: &[f64]| {
+        let mut y = x0.to_vec();
+        map.advance(&mut y, dt, steps, None, |_, _| {}).unwrap();
+        y
+    };
+    let p0 = phi(map, x);
+    let xn = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+    // A fixed pseudo-random direction of norm |x|.
+    let mut d: Vec<f64> = (0..x.len())
+        .map(|i| ((i * 7919 + 13) % 101) as f64 / 50.0 - 1.0)
+        .collect();
+    let dn = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+    d.iter_mut().for_each(|v| *v *= xn / dn);
+    for e in 2..=14 {
+        let h = 10f64.powi(-e);
+        let xp: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + h * b).collect();
+        let xm: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a - h * b).collect();
+        let (pp, pm) = (phi(map, &xp), phi(map, &xm));
+        let sd = pp
+            .iter()
+            .zip(&pm)
+            .zip(&p0)
+            .map(|((a, b), c)| (a + b - 2.0 * c).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / xn;
+        let fd = pp
+            .iter()
+            .zip(&pm)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / xn;
+        println!(
+            "h {h:.0e}: |second difference| / |x| {sd:.3e}   |first difference| / |x| {fd:.3e}"
+        );
     }
 }

@@ -104,13 +104,9 @@ fn stationary_quasi_periodic_and_irregular_windows_are_not_switching() {
     assert!(!st.switching, "{st:?}");
 }
 
-/// About 3 s (2.7 s wall measured, loaded): each class's chain starts from a
-/// simulated approach, then Newton–Picard with leading multipliers from the
-/// neighbour.
-#[test]
-fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
-    let cells: Vec<RowCell> = [6.0, 6.5, 7.0]
-        .iter()
+/// Cells of a row at Fig. 3's N 48 band (dt 0.1 s), HSS unstable.
+fn row_at_n48(pes: &[f64]) -> Vec<RowCell> {
+    pes.iter()
         .map(|&pe| RowCell {
             pe,
             n: 48,
@@ -118,7 +114,15 @@ fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
             unstable: true,
             regular: false,
         })
-        .collect();
+        .collect()
+}
+
+/// About 3 s (2.7 s wall measured, loaded): each class's chain starts from a
+/// simulated approach, then Newton–Picard with leading multipliers from the
+/// neighbour.
+#[test]
+fn three_cells_at_gamma_1e_5_have_the_bifurcation_targets_verdicts() {
+    let cells = row_at_n48(&[6.0, 6.5, 7.0]);
     // The committed scene's settings.
     let nw = figures::figs::attractors::Config::load().unwrap().orbit;
     let sym = row_class(1e-5, Branch::Symmetric, &cells, &nw);
@@ -300,16 +304,7 @@ fn the_antisymmetric_branch_at_gamma_0_ends_at_a_fold_below_pe_9() {
     use solver::orbit::shooting::ShootingOptions;
     // The row from its first cell above the Hopf point (the chain starts
     // there by a simulated approach).
-    let cells: Vec<RowCell> = [5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5, 9.0]
-        .iter()
-        .map(|&pe| RowCell {
-            pe,
-            n: 48,
-            dt_s: 0.1,
-            unstable: true,
-            regular: false,
-        })
-        .collect();
+    let cells = row_at_n48(&[5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5, 9.0]);
     let nw = figures::figs::attractors::Config::load().unwrap().orbit;
     let anti = row_class(0.0, Branch::Antisymmetric, &cells, &nw);
     for o in &anti[5..7] {
