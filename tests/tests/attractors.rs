@@ -61,8 +61,44 @@ fn a_symmetric_to_antisymmetric_switch_at_6000_s_is_found_and_placed() {
     // 6000 s.
     let ts = switch_time(&t, &xs, 13.0, 1000.0, 98.0, TEST.floor_amplitude_um).unwrap();
     assert!((ts - 6000.0).abs() <= 2.0 * 98.0, "{ts}");
+    // A switch inside the window stays a switch.
+    let mut st = st;
+    st.switch_time_s = Some(ts);
+    st.drifting_if_switched_before(5000.0);
+    assert!(st.switching && !st.drifting, "{st:?}");
     // No switch without a factor-2 change of level.
     assert_eq!(switch_time(&t, &xs, 40.0, 1000.0, 98.0, 1e-3), None);
+}
+
+/// Like the irregular cell γ 3.16e-7, Pe 9: the run leaves the resting
+/// level within the first 200 s, and its half-amplitude moves from 65 µm in
+/// the window's first 1000 s to ~88 µm after. The statistics change beyond the fluctuation
+/// level, but the switch time lies before the window: drifting, not
+/// switching.
+#[test]
+fn a_window_drifting_after_an_early_switch_is_not_switching() {
+    let x = |t: f64| {
+        let on = 0.5 * (1.0 + ((t - 100.0) / 20.0).tanh());
+        // 65 µm, then from 6000 s about 88 µm (±1.5 µm from period to period).
+        let a = if t < 6000.0 {
+            65.0
+        } else {
+            88.0 + 1.5 * (t / 737.0).sin()
+        };
+        on * a * (2.0 * PI * t / 60.0).sin()
+    };
+    let (t, xs, vs) = series(x);
+    let mut st = stationarity(&t, &xs, &vs, 5000.0, 10000.0, &TEST).unwrap();
+    assert!(
+        st.switching,
+        "the change is beyond the fluctuation level: {st:?}"
+    );
+    // From the symmetric orbit's level (~1e-10 µm at rest).
+    st.switch_time_s = switch_time(&t, &xs, 1e-10, 1000.0, 60.0, TEST.floor_amplitude_um);
+    let ts = st.switch_time_s.unwrap();
+    assert!(ts < 300.0, "{ts}");
+    st.drifting_if_switched_before(5000.0);
+    assert!(st.drifting && !st.switching, "{st:?}");
 }
 
 #[test]

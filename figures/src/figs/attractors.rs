@@ -236,6 +236,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
                     anti.period_s.unwrap_or(w.period_estimate_s),
                     cfg.transients.floor_amplitude_um,
                 );
+                w.drifting_if_switched_before(cut);
                 Some(w)
             });
             if let Some(r) = run {
@@ -284,6 +285,11 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         .filter(|r| r.window.as_ref().is_some_and(|w| w.switching))
         .collect();
     numbers.insert("count_switching".into(), switching.len() as f64);
+    let drifting: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.window.as_ref().is_some_and(|w| w.drifting))
+        .collect();
+    numbers.insert("count_drifting".into(), drifting.len() as f64);
     numbers.insert("cells".into(), rows.len() as f64);
     numbers.extend(p65.numbers.clone());
     extra.insert("cross_table".into(), table::cross_table(&rows));
@@ -334,6 +340,10 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     extra.insert(
         "switching_cells".into(),
         serde_json::Value::Array(switching.iter().map(|r| table::switch_entry(r)).collect()),
+    );
+    extra.insert(
+        "drifting_cells".into(),
+        serde_json::Value::Array(drifting.iter().map(|r| table::switch_entry(r)).collect()),
     );
     extra.insert("pe65".into(), p65.table);
     extra.insert("pe65_answer".into(), serde_json::Value::String(p65.text));

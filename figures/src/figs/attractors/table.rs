@@ -137,6 +137,12 @@ pub fn frame(rows: &[Row]) -> Result<DataFrame, FigError> {
                 .map(|r| r.window.as_ref().map(|w| w.switching))
                 .collect::<Vec<Option<bool>>>(),
         ),
+        Column::new(
+            "window_drifting".into(),
+            rows.iter()
+                .map(|r| r.window.as_ref().map(|w| w.drifting))
+                .collect::<Vec<Option<bool>>>(),
+        ),
         Column::new("window_switch_time_s".into(), w(&|s| s.switch_time_s)),
         Column::new(
             "window_amplitude_first_um".into(),

@@ -34,6 +34,15 @@
 //! Fig. 3's rest amplitude 1e-3 µm and 1e-3 µm/s) is never a switch: a
 //! resting cell's round-off (~1e-13) would otherwise pass `kσ + b = 0`.
 //!
+//! **Drifting, not switching.** A window whose statistics change although
+//! the run left the symmetric orbit's level before the window starts (its
+//! switch time, below, is earlier) is not a switch between the orbits
+//! inside it: an irregular signal whose sub-window statistics drift beyond
+//! the test's fluctuation level, or an irregular transient that settles on
+//! some other motion inside the window (the last sub-windows then agree).
+//! The caller (`super::build`, which knows the orbits) marks it `drifting`
+//! instead of `switching`; the report lists its sub-window numbers.
+//!
 //! **The switch time** ([`switch_time`], the one definition used by the
 //! window test and by the Pe 6.5 answer, [`super::pe65`]): the run leaves a
 //! level `a_before` (the symmetric orbit's half-amplitude of `X(0, t)` where
@@ -80,11 +89,29 @@ pub struct Stationarity {
     pub bound_speed_um_s: f64,
     /// Longest interval between upward mean crossings of `X` in the last sub-window (s).
     pub period_estimate_s: f64,
-    /// First and last sub-window differ beyond `kσ + b`.
+    /// First and last sub-window differ beyond `kσ + b`, and the run does
+    /// not leave the symmetric orbit's level before the window (the caller
+    /// clears it then and sets `drifting`; module docs).
     pub switching: bool,
+    /// First and last sub-window differ beyond `kσ + b`, but the run left
+    /// the symmetric orbit's level before the window (its switch time is
+    /// before the window's start): a drifting, not a switching, window.
+    #[serde(default)]
+    pub drifting: bool,
     /// The switch time ([`switch_time`], s), filled by the caller (it needs
     /// the orbits); `None` where the run did not switch.
     pub switch_time_s: Option<f64>,
+}
+
+impl Stationarity {
+    /// A change whose switch time ([`switch_time`], filled in) lies before
+    /// the window's start `t_a` (s) is drifting, not switching (module docs).
+    pub fn drifting_if_switched_before(&mut self, t_a: f64) {
+        if self.switching && self.switch_time_s.is_some_and(|t| t < t_a) {
+            self.switching = false;
+            self.drifting = true;
+        }
+    }
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -222,6 +249,7 @@ pub fn stationarity(
         bound_speed_um_s: bs,
         period_estimate_s: period,
         switching,
+        drifting: false,
         switch_time_s: None,
     })
 }

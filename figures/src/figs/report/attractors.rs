@@ -54,6 +54,7 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
     counts(out, &s);
     cross_table(out, &s);
     switching(out, &s);
+    drifting(out, &s);
     pe65(out, &s);
     if let Some(t) = s
         .get("irregular_with_stable_antisymmetric_orbit_answer")
@@ -171,6 +172,41 @@ fn switching(out: &mut String, s: &serde_json::Value) {
         );
     }
     let _ = writeln!(out);
+}
+
+/// The drifting cells: statistics that change without a switch inside the window.
+fn drifting(out: &mut String, s: &serde_json::Value) {
+    let Some(cells) = s.get("drifting_cells").and_then(|v| v.as_array()) else {
+        return;
+    };
+    if cells.is_empty() {
+        return;
+    }
+    let list: Vec<String> = cells
+        .iter()
+        .map(|c| {
+            format!(
+                "γ {} Pe {} ({}, verdict {}; left the symmetric level at {} s; half-amplitude per sub-window {} µm)",
+                jtext(c.get("gamma_kg_s")),
+                jtext(c.get("pe")),
+                jtext(c.get("fig3_class")),
+                jtext(c.get("verdict")),
+                jtext(c.get("switch_time_s")),
+                list(c.get("window_amplitude_um")),
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "**Drifting, not switching** ({}): windows whose first and last \
+         sub-window differ beyond the fluctuation level although the run left \
+         the symmetric orbit's level before the window starts, so the change \
+         is not a switch between the two orbits: an irregular signal's drift, \
+         or an irregular transient settling on another motion (its last \
+         sub-windows agree): {}.\n",
+        cells.len(),
+        list.join("; ")
+    );
 }
 
 fn pe65(out: &mut String, s: &serde_json::Value) {
