@@ -44,6 +44,12 @@
 //!    cell's Pe from the last point: the orbit born at the Hopf point, also
 //!    where it does not attract.
 //!
+//! At a cell Fig. 3 classes regular (its run moves on a stable cycle), an
+//! antisymmetric orbit found unstable from the chain is followed by the
+//! simulated approach: a stable orbit found there (another branch,
+//! coexisting with the unstable one) is kept, with the unstable one's period
+//! in its `reason`, and the chain follows it.
+//!
 //! A cell where all fail is `no_convergence`, its reason lists each guess's
 //! error (with Newton's last residual); the next cell tries its neighbours
 //! (the last orbit found) and then restarts. The restarts are budgeted per
@@ -111,7 +117,8 @@ impl Status {
 pub struct ClassOrbit {
     /// What was found.
     pub status: Status,
-    /// Why not found (empty when found).
+    /// Why not found (empty when found; for a stable orbit kept over the
+    /// row's unstable one, that one's period).
     pub reason: String,
     /// The guess Newton converged from: `extrapolated`, `neighbour`,
     /// `regridded`, `bridged`, `simulation`, `arclength`, `hopf_continuation`.
@@ -960,7 +967,32 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
         }
         match got {
             Outcome::Found(o, how) => {
-                out.push(found(&model, &o, how, nw));
+                let mut entry = found(&model, &o, how, nw);
+                let mut o = o;
+                // At a Fig. 3 regular cell the run moves on a stable cycle:
+                // where the row's branch gave an unstable orbit, the simulated
+                // approach looks for that attractor (another branch; it
+                // coexists with the unstable one) and the chain follows it.
+                if cell.regular
+                    && branch == Branch::Antisymmetric
+                    && how != "simulation"
+                    && entry.status == Status::Unstable
+                {
+                    if let Ok(o2) = from_simulation(&cx) {
+                        let e2 = found(&model, &o2, "simulation", nw);
+                        if e2.status == Status::Stable {
+                            entry = ClassOrbit {
+                                reason: format!(
+                                    "the row's branch ({how}) has an unstable orbit here (period {:.2} s); this stable one coexists with it",
+                                    o.period_s
+                                ),
+                                ..e2
+                            };
+                            o = o2;
+                        }
+                    }
+                }
+                out.push(entry);
                 if chain.last().is_some_and(|p| p.n != cell.n) {
                     chain.clear();
                 }
