@@ -27,6 +27,7 @@ pub mod ift;
 pub mod keys;
 pub mod measure;
 pub mod orbits;
+pub mod path;
 pub mod study;
 pub mod tables;
 

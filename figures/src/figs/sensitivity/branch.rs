@@ -26,7 +26,8 @@
 //! key comes.
 
 use super::hypothesis::{KeyNumbers, Param};
-use super::keys::{Part, Path};
+use super::keys::Part;
+use super::path::Path;
 use solver::root::Illinois;
 
 /// Points sampled between the base and the first unmeasurable point.

@@ -15,7 +15,7 @@
 //! part alone), no orbit is solved for them.
 //!
 //! The tangents `dz/ds` of the three base orbits are kept: the root
-//! searches predict every orbit from them ([`super::keys::Path`]).
+//! searches predict every orbit from them ([`super::path::Path`]).
 
 use super::hypothesis::{KeyNumbers, Param};
 use super::ift::{self, Linearised, OrbitDerivative, Pair};

@@ -9,7 +9,7 @@
 //!
 //! [`OrbitSource`] holds the base orbits (from [`solver::orbit::solve`]) and
 //! finds a hypothesis's orbits by Newton from them ([`super::orbits`]);
-//! [`Path`] continues them along one parameter (elasticities and root
+//! [`super::path::Path`] continues them along one parameter (elasticities and root
 //! searches). Orbit numbers: `T_s` and `σ_as` of the symmetric orbit at
 //! Pe 6, `σ_as` of the symmetric orbit at Pe 6.5, and `T_as`, the position
 //! amplitude and `v_drop = max |U(0, t)|` of the antisymmetric orbit at
@@ -17,7 +17,7 @@
 //! ([`OrbitSource::transition_time`]).
 
 use super::hss::{fig3, stability};
-use super::hypothesis::{Hypothesis, KeyNumbers, Param, KEYS};
+use super::hypothesis::{Hypothesis, KeyNumbers, Param};
 use super::measure::orbit_numbers;
 use super::orbits::{Point, Tracker};
 use super::StudySpec;
@@ -84,7 +84,7 @@ impl Which {
     pub const ALL: [Which; 3] = [Which::Symmetric, Which::Rest, Which::Antisymmetric];
 
     /// Whether `parts` ask for this orbit.
-    fn wanted(self, parts: &[Part]) -> bool {
+    pub(super) fn wanted(self, parts: &[Part]) -> bool {
         match self {
             Which::Symmetric => {
                 parts.contains(&Part::Symmetric) || parts.contains(&Part::SymmetricPeriod)
@@ -317,7 +317,7 @@ impl OrbitSource {
 
     /// [`Self::key_numbers_from`]; with `fresh`, an orbit that Newton does
     /// not find from its guess is solved afresh ([`Self::solved_orbit`]).
-    fn key_numbers_inner(
+    pub(super) fn key_numbers_inner(
         &self,
         h: &Hypothesis,
         parts: &[Part],
@@ -337,12 +337,7 @@ impl OrbitSource {
             if !w.wanted(parts) {
                 continue;
             }
-            // σ_as (a tangent-block map) unless only T_s is asked for.
-            let growth = match w {
-                Which::Symmetric => parts.contains(&Part::Symmetric),
-                Which::Rest => true,
-                Which::Antisymmetric => false,
-            };
+            let growth = wants_growth(w, parts);
             let pe_cr = k.get(match w {
                 Which::Antisymmetric => "pe_cr_antisymmetric",
                 _ => "pe_cr_symmetric",
@@ -368,24 +363,7 @@ impl OrbitSource {
                 },
                 Err(_) => continue,
             };
-            match w {
-                Which::Symmetric => {
-                    k.set("symmetric_period_s", o.point.period_s);
-                    if let Some(sg) = o.growth_1_s {
-                        k.set("antisymmetric_growth_1_s", sg);
-                        k.set(
-                            "transition_time_s",
-                            self.transition_time(o.point.period_s, sg),
-                        );
-                    }
-                }
-                Which::Rest => k.set("rest_growth_pe6.5_1_s", o.growth_1_s.unwrap_or(f64::NAN)),
-                Which::Antisymmetric => {
-                    k.set("antisymmetric_period_s", o.point.period_s);
-                    k.set("position_amplitude_um", o.position_amplitude_um);
-                    k.set("max_speed_um_s", o.max_speed_um_s);
-                }
-            }
+            record(self, &mut k, w, &o);
             found[w as usize] = Some(o.point);
         }
         (k, found)
@@ -395,7 +373,7 @@ impl OrbitSource {
 /// When an orbit is solved afresh from a simulated approach
 /// ([`OrbitSource::solved_orbit`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Fresh {
+pub(super) enum Fresh {
     /// Never.
     No,
     /// When Newton from the guess fails.
@@ -405,7 +383,7 @@ enum Fresh {
 }
 
 /// The part that asks for orbit `w` alone (with `σ_as` when `parts` ask for it).
-fn own_part(w: Which, parts: &[Part]) -> Part {
+pub(super) fn own_part(w: Which, parts: &[Part]) -> Part {
     match w {
         Which::Symmetric if parts.contains(&Part::Symmetric) => Part::Symmetric,
         Which::Symmetric => Part::SymmetricPeriod,
@@ -414,117 +392,35 @@ fn own_part(w: Which, parts: &[Part]) -> Part {
     }
 }
 
-/// A path of hypotheses `param × e^x` (one variant) along which orbits are
-/// continued: each new point's guess is the linear inter-/extrapolation in
-/// `x` from the two nearest points already converged, or, while the base
-/// (`x = 0`) is the only one, the base orbit moved along its tangent
-/// ([`Path::with_tangents`]). When the tracker's Newton iteration (the base
-/// orbit's Jacobian and section) fails from there, the orbit is solved
-/// afresh at the point itself from a simulated approach
-/// ([`guess::from_simulation`], at most 20000 s, then
-/// [`solver::orbit::solve`] with its own steps per period), as for the
-/// model variants. Only then is the orbit reported missing (no stationary
-/// oscillation of its class there). Intermediate points between the
-/// nearest converged point and the new one are not tried: with the base's
-/// Jacobian and section the iteration reaches about 10 % changes of a
-/// parameter, and where it fails at a point it fails at the points between
-/// too (1 success in 46 such retries in the study), at a cost of several
-/// failed Newton runs each, more than the simulated approach.
-pub struct Path<'s> {
-    src: &'s OrbitSource,
-    param: Param,
-    known: Vec<(f64, Orbits)>,
-    tangent: Orbits,
+/// Whether `parts` ask for `σ_as` of orbit `w` (a tangent-block map): not
+/// when only `T_s` is asked for, never for the antisymmetric orbit.
+pub(super) fn wants_growth(w: Which, parts: &[Part]) -> bool {
+    match w {
+        Which::Symmetric => parts.contains(&Part::Symmetric),
+        Which::Rest => true,
+        Which::Antisymmetric => false,
+    }
 }
 
-impl<'s> Path<'s> {
-    /// The path of `param` from the base.
-    pub fn new(src: &'s OrbitSource, param: Param) -> Self {
-        let base = Which::ALL.map(|w| Some(src.base(w).clone()));
-        Path {
-            src,
-            param,
-            known: vec![(0.0, base)],
-            tangent: [None, None, None],
-        }
-    }
-
-    /// The path with the base orbits' tangents `dz/dx` ([`Which::ALL`]
-    /// order; from [`super::derivatives`]): while the base is the only
-    /// point known of an orbit, its guess at `x` is `z_0 + x dz/dx`.
-    pub fn with_tangents(mut self, tangent: Orbits) -> Self {
-        self.tangent = tangent;
-        self
-    }
-
-    fn guess(&self, w: Which, x: f64) -> Option<Point> {
-        let mut pts: Vec<(f64, &Point)> = self
-            .known
-            .iter()
-            .filter_map(|(xk, o)| o[w as usize].as_ref().map(|p| (*xk, p)))
-            .collect();
-        pts.sort_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()));
-        match pts.as_slice() {
-            [] => None,
-            [(x0, p)] if *x0 == 0.0 => Some(match &self.tangent[w as usize] {
-                Some(t) => Point {
-                    x: p.x.iter().zip(&t.x).map(|(a, b)| a + x * b).collect(),
-                    period_s: p.period_s + x * t.period_s,
-                },
-                None => (*p).clone(),
-            }),
-            [(_, p)] => Some((*p).clone()),
-            [(x1, p1), (x0, p0), ..] => Some(p1.towards(p0, (x - x1) / (x0 - x1))),
-        }
-    }
-
-    /// Key numbers at `x = ln f` in `parts` (orbits continued along the path).
-    pub fn eval(&mut self, x: f64, parts: &[Part]) -> KeyNumbers {
-        let h = Hypothesis::scaled(self.param, x.exp());
-        let mut guesses: Orbits = [None, None, None];
-        for w in Which::ALL {
-            if w.wanted(parts) {
-                guesses[w as usize] = self.guess(w, x);
+/// Enter the key numbers of orbit `w` from its converged numbers `o` into
+/// `k` (the transition time by `src`'s model).
+pub(super) fn record(src: &OrbitSource, k: &mut KeyNumbers, w: Which, o: &super::orbits::Numbers) {
+    match w {
+        Which::Symmetric => {
+            k.set("symmetric_period_s", o.point.period_s);
+            if let Some(sg) = o.growth_1_s {
+                k.set("antisymmetric_growth_1_s", sg);
+                k.set(
+                    "transition_time_s",
+                    src.transition_time(o.point.period_s, sg),
+                );
             }
         }
-        let (mut k, mut found) = self.src.key_numbers_from(&h, parts, &guesses);
-        // Solve each missing orbit afresh (where the HSS says it can exist).
-        for w in Which::ALL {
-            if !w.wanted(parts) || found[w as usize].is_some() {
-                continue;
-            }
-            if !self.known.iter().any(|(_, o)| o[w as usize].is_some()) {
-                continue;
-            }
-            let stab_says_none = {
-                let key = if w == Which::Antisymmetric {
-                    "pe_cr_antisymmetric"
-                } else {
-                    "pe_cr_symmetric"
-                };
-                let v = k.get(key);
-                v == f64::INFINITY || (v.is_finite() && self.src.pe_of(w) <= v)
-            };
-            if stab_says_none {
-                continue;
-            }
-            // Newton from the path's guess failed: a simulated approach to
-            // the orbit at this parameter set ([`guess::from_simulation`],
-            // up to 20000 s) and shooting, then the tracker's map from there.
-            let own = own_part(w, parts);
-            let (k2, f2) = self
-                .src
-                .key_numbers_inner(&h, &[own], &[None, None, None], Fresh::Only);
-            if f2[w as usize].is_some() {
-                for (i, key) in KEYS.iter().enumerate() {
-                    if k2.values[i].is_finite() {
-                        k.set(key, k2.values[i]);
-                    }
-                }
-                found[w as usize] = f2[w as usize].clone();
-            }
+        Which::Rest => k.set("rest_growth_pe6.5_1_s", o.growth_1_s.unwrap_or(f64::NAN)),
+        Which::Antisymmetric => {
+            k.set("antisymmetric_period_s", o.point.period_s);
+            k.set("position_amplitude_um", o.position_amplitude_um);
+            k.set("max_speed_um_s", o.max_speed_um_s);
         }
-        self.known.push((x, found));
-        k
     }
 }

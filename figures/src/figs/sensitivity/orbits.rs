@@ -351,6 +351,17 @@ impl Tracker {
     /// The orbit of `model` from `guess` (see the module doc); with
     /// `growth` also `σ_as` (symmetric orbits only).
     pub fn converge(&self, model: &Model, guess: &Point, growth: bool) -> solver::Result<Numbers> {
+        self.converge_refreshing(model, guess, growth, MAX_REFRESHES)
+    }
+
+    /// [`Self::converge`] with at most `refreshes` Jacobian refreshes.
+    pub fn converge_refreshing(
+        &self,
+        model: &Model,
+        guess: &Point,
+        growth: bool,
+        refreshes: usize,
+    ) -> solver::Result<Numbers> {
         let basis = Basis::new(model);
         let mut map = FlowMap::new(model, ars443())?;
         let xc = hss(model);
@@ -417,8 +428,8 @@ impl Tracker {
             };
             if slow >= 3 {
                 // Three poorly contracting steps in a row: the Jacobian at
-                // this iterate (at most MAX_REFRESHES times).
-                if tangent >= MAX_REFRESHES {
+                // this iterate (at most `refreshes` times).
+                if tangent >= refreshes {
                     break;
                 }
                 own_lu = Some(

@@ -24,7 +24,7 @@
 //! base: the first step is `x_1 = ln(q*/q)/E`; later steps take the slope
 //! of the secant through the last two points (each evaluation one orbit
 //! continued along the parameter from the points already found, the first
-//! predicted from the base orbit's tangent, [`super::keys::Path`]), to
+//! predicted from the base orbit's tangent, [`super::path::Path`]), to
 //! `|Δ ln f| ≤ 1e-4`. Where the key stops being measurable on the way
 //! (the orbit ends at a Hopf point) the path is scanned ([`super::branch`]).
 //! A linear estimate beyond `2 ln(f_hi)` is reported as out of range without
@@ -38,7 +38,8 @@
 
 use super::branch;
 use super::hypothesis::{Hypothesis, KeyNumbers, Param, KEYS};
-use super::keys::{OrbitSource, Orbits, Part, Path, Tangents};
+use super::keys::{OrbitSource, Orbits, Part, Tangents};
+use super::path::Path;
 use crate::figs::report::{judge, Claim, Verdict};
 use rayon::prelude::*;
 use solver::root::Illinois;
