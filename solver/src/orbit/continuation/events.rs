@@ -11,6 +11,7 @@ use crate::orbit::shooting::{shoot_with, ShootingOptions};
 use crate::orbit::symmetry::Basis;
 use crate::orbit::{Branch, Orbit};
 use crate::params::Params;
+use crate::root::Illinois;
 use crate::scheme::tableau::ars443;
 use crate::stability::Symmetry;
 
@@ -79,9 +80,23 @@ fn lead(o: &Orbit, class: Symmetry) -> Option<&Multiplier> {
     o.floquet.leading(class)
 }
 
-/// Locate a crossing of `|μ| = 1` in `class` between two branch points by
-/// secant steps on `|μ_lead| - 1` in Pe, each a shooting at fixed Pe from
-/// the linear interpolation of the two end orbits.
+/// Bracket width in Pe to which a crossing is located ([`locate`]).
+pub const CROSSING_TOL_PE: f64 = 2e-6;
+
+/// Most shootings spent locating one crossing ([`locate`]).
+pub const CROSSING_MAX_EVALS: usize = 16;
+
+/// Locate a crossing of `|μ| = 1` in `class` between two branch points: the
+/// root of `g(Pe) = |μ_lead| − 1` by the guarded Illinois iteration
+/// ([`Illinois`]) on the bracket the two points give, to a width of
+/// [`CROSSING_TOL_PE`] (at most [`CROSSING_MAX_EVALS`] shootings). Each
+/// evaluation is a shooting at fixed Pe from the linear interpolation of
+/// the two end orbits. Where `g` has the same sign at both ends (a
+/// multiplier of the class crossed twice, or two crossed in opposite
+/// directions, between the points), the crossing is reported at the end
+/// where `|g|` is smaller. The crossing's Pe, multiplier and period are
+/// those of the last shooting, which lies in the closed bracket, within
+/// [`CROSSING_TOL_PE`] of the root of the discrete `g`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn locate(
     base: &Params,
@@ -94,8 +109,7 @@ pub(super) fn locate(
     opts: &ShootingOptions,
 ) -> Result<Crossing> {
     let g = |o: &Orbit| lead(o, class).map_or(-1.0, |m| m.modulus - 1.0);
-    let (mut p0, mut g0) = (a.pe, g(&a.orbit));
-    let (mut p1, mut g1) = (pe_b, g(b));
+    let (ga, gb) = (g(&a.orbit), g(b));
     let interp = |pe: f64| {
         let w = if pe_b != a.pe {
             (pe - a.pe) / (pe_b - a.pe)
@@ -111,29 +125,41 @@ pub(super) fn locate(
             .collect();
         (x, a.orbit.period_s + w * (b.period_s - a.orbit.period_s))
     };
-    let mut best: Option<(f64, Orbit)> = None;
-    for _ in 0..4 {
-        let pe = if (g1 - g0).abs() > 0.0 {
-            p1 - g1 * (p1 - p0) / (g1 - g0)
-        } else {
-            0.5 * (p0 + p1)
-        };
-        let lo = a.pe.min(pe_b);
-        let hi = a.pe.max(pe_b);
-        let pe = pe.clamp(lo, hi);
+    let shoot = |pe: f64| -> Result<Orbit> {
         let model = Model::new(Params { pe, ..base.clone() })?;
         let (x, t) = interp(pe);
         let mut map = FlowMap::new(&model, ars443())?;
         let shot = shoot_with(&mut map, basis, &x, t, opts, branch.map_kind())?;
-        let o = Orbit::from_shot(&model, basis, branch, shot, "ars443")?;
-        let gv = g(&o);
-        (p0, g0) = (p1, g1);
-        (p1, g1) = (pe, gv);
-        let done = (p1 - p0).abs() < 1e-5;
-        best = Some((pe, o));
-        if done {
-            break;
-        }
+        Orbit::from_shot(&model, basis, branch, shot, "ars443")
+    };
+    let mut best: Option<(f64, Orbit)> = None;
+    if ga * gb < 0.0 {
+        // Orient the bracket so that g <= 0 at its lower end `a`.
+        let (lo, hi) = if ga <= 0.0 {
+            ((a.pe, ga), (pe_b, gb))
+        } else {
+            ((pe_b, gb), (a.pe, ga))
+        };
+        // Illinois works on an increasing bracket: in `u = ±Pe`.
+        let sgn = if lo.0 < hi.0 { 1.0 } else { -1.0 };
+        let mut it = Illinois::new(sgn * lo.0, lo.1, sgn * hi.0, hi.1).guarded(CROSSING_TOL_PE);
+        it.try_close(
+            |u| -> Result<f64> {
+                let o = shoot(sgn * u)?;
+                let gv = g(&o);
+                best = Some((sgn * u, o));
+                Ok(gv)
+            },
+            CROSSING_TOL_PE,
+            CROSSING_MAX_EVALS,
+        )?;
+    }
+    if best.is_none() {
+        best = Some(if ga.abs() <= gb.abs() {
+            (a.pe, a.orbit.clone())
+        } else {
+            (pe_b, b.clone())
+        });
     }
     let (pe, o) = best.unwrap();
     let mu = lead(&o, class).cloned();

@@ -16,6 +16,11 @@ use crate::params::Params;
 use crate::scheme::tableau::ars443;
 use crate::stability::Symmetry;
 
+/// Largest angle (rad) the branch's secant may turn over one step: the
+/// step grows only while the last turn, scaled to the next step, stays
+/// below it (module docs of [`super`]).
+pub const MAX_TURN_RAD: f64 = 0.2;
+
 /// Scale `v` to unit Euclidean norm.
 pub(super) fn unit(v: &mut [f64]) {
     let s = norm(v);
@@ -131,6 +136,11 @@ pub(super) fn march(
         t.2 /= s;
         // A fold: Pe went up to `prev` and down from it (or the reverse).
         let turned = tangent.2 * t.2 < 0.0;
+        // The angle between the two secants (rad).
+        let cos = tangent.0.iter().zip(&t.0).map(|(a, b)| a * b).sum::<f64>()
+            + tangent.1 * t.1
+            + tangent.2 * t.2;
+        let turn = cos.clamp(-1.0, 1.0).acos();
         tangent = t;
         let mut f = {
             let mut map = FlowMap::new(&model, ars443())?;
@@ -209,11 +219,19 @@ pub(super) fn march(
             stop = format!("Pe = {:.4} left [{pe_min}, {pe_max}]", c.pe);
             break;
         }
-        // Easy corrector: the reused Jacobian sufficed (chord, linear
-        // convergence) within 10 iterations, or a fresh one within 3.
-        if (refreshed == 0 && iters <= 10) || iters <= 3 {
-            ds = (ds * opts.growth).min(opts.ds_max);
-        }
+        // Step control: grow by `growth` after a corrector that needed no
+        // fresh Jacobian (or converged within 3 iterations with one), but
+        // never so far that the branch would turn by more than
+        // `MAX_TURN_RAD` over the next step (the secant predictor's error is
+        // about half the turn times the step).
+        let easy = refreshed == 0 || iters <= 3;
+        let grown = if easy { ds * opts.growth } else { ds };
+        let capped = if turn > 0.0 {
+            grown.min(ds * MAX_TURN_RAD / turn).max(0.5 * ds)
+        } else {
+            grown
+        };
+        ds = capped.min(opts.ds_max);
     }
     Ok((points, crossings, folds, stop))
 }

@@ -18,10 +18,17 @@
 //! map plus one map at `Pe + δ`) only when a step fails to halve the
 //! residual; so a point costs one tangent map (its monodromy, for
 //! the multipliers) plus a few plain maps. The antisymmetric branch closes
-//! the reflected half-period map ([`super::Branch::map_kind`]). `Δs` grows
-//! by `growth` (default 1.5) after an easy corrector (the reused Jacobian
-//! sufficed within 10 iterations, or a fresh one within 3) and halves after
-//! a failure.
+//! the reflected half-period map ([`super::Branch::map_kind`]). Step
+//! control: `Δs` grows by `growth` (default 1.5) after an easy corrector
+//! (the reused Jacobian sufficed, or a fresh one within 3 iterations), but
+//! at most to the step over which the branch, turning as much per unit
+//! arclength as over the last step, would turn by `MAX_TURN_RAD` (0.2 rad:
+//! the secant predictor's error is about half the turn times the step),
+//! and halves after a failure. So the step grows geometrically where the
+//! branch is straight (near a Hopf point, where only the amplitude grows)
+//! and follows the curvature where it bends. A multiplier leaving the unit
+//! circle between two points is located by an Illinois bracket on
+//! `|μ| − 1` in Pe ([`events`]).
 //!
 //! [`continue_from`] starts the same predictor–corrector ([`march`]) from
 //! two known orbits of a branch instead of its Hopf point (first tangent
