@@ -101,3 +101,36 @@ fn snapshot(model: &Model, s: &State, ip: &Dense) -> Result<FieldSnapshot> {
         tension_gradient: ip.apply(&dt),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run continued from its own checkpoint retraces the uninterrupted
+    /// run bit for bit (the scheme is one-step and the model autonomous):
+    /// Fig. 4 takes its main run after the spin-up as the unperturbed
+    /// Lyapunov twin on this ground. Fig. 4's model and step, 0–40 s
+    /// against 0–20 s continued to 40 s.
+    #[test]
+    fn a_run_continued_from_its_checkpoint_retraces_the_uninterrupted_run() {
+        let text = "[params]\npe = 9.5\ngamma = 1e-5\nn = 64\n\
+            [initial]\nsymmetric_amplitude = 1e-3\nantisymmetric_amplitude = 1e-6\nseed = 1\n\
+            [run]\nscheme = \"ars443\"\ndt_s = 0.05\nt_end_s = 40.0\nsample_s = 0.5\n";
+        let whole = Scene::from_toml(text).unwrap();
+        let mut first = whole.clone();
+        first.run.t_end_s = 20.0;
+        let a = simulate(&whole).unwrap();
+        let b = simulate(&first).unwrap();
+        let model = Model::new(whole.params.clone()).unwrap();
+        let c = simulate_from(&whole, &model, b.final_state.clone()).unwrap();
+        assert_eq!(a.final_state.c, c.final_state.c);
+        assert_eq!(a.final_state.u_um, c.final_state.u_um);
+        let tail = &a.series[a.series.len() - c.series.len()..];
+        assert!(c.series.len() >= 40, "{} samples", c.series.len());
+        for (p, q) in tail.iter().zip(&c.series) {
+            assert!((p.t_s - q.t_s).abs() < 1e-9, "{} vs {}", p.t_s, q.t_s);
+            assert_eq!(p.position_um, q.position_um, "at t = {}", p.t_s);
+            assert_eq!(p.boundary_velocity_um_s, q.boundary_velocity_um_s);
+        }
+    }
+}

@@ -90,8 +90,6 @@ fn fig2_key_numbers() {
 #[test]
 fn fig4_key_numbers() {
     let n = &built().first["fig4"].numbers;
-    // The unperturbed Lyapunov continuation retraces the main run exactly.
-    assert_eq!(n["continuation_retrace_um"], 0.0);
     // Chaotic: individual trajectories are not robust, so only the class,
     // statistics and the exponent's sign are guarded (tolerances in the file).
     assert!(n["excited_modes_k"] >= 5.0, "K = {}", n["excited_modes_k"]);

@@ -17,8 +17,10 @@
 //! - `lyapunov_per_s`: the largest Lyapunov exponent estimated from two runs
 //!   on the attractor whose states differ by `1e-8` (max norm of `c`): the
 //!   state of the Pe 9.5 run at `t = TRANSIENT_S` (from a cached spin-up run
-//!   of the same scene to that time), continued once as it is and once with
-//!   `c += 1e-8 cos(πx/L)` (an antisymmetric, mass-conserving offset). (Two
+//!   of the same scene to that time), continued as it is — which is the main
+//!   run itself after `TRANSIENT_S`, so it is not run again ([`twin`]) — and
+//!   with `c += 1e-8 cos(πx/L)` (an antisymmetric, mass-conserving offset),
+//!   the one continuation run beside the main one. (Two
 //!   runs 1e-8 apart at `t = 0` would measure the growth away from the
 //!   unstable homogeneous state during the transient, not the chaos.) The
 //!   separation is `d(t) = |X_a(0, t) - X_b(0, t)|` (µm). Its envelope is the maximum of
@@ -75,41 +77,34 @@ pub fn no_fields(scene: &Scene) -> Scene {
 }
 
 /// The spin-up run: `scene` to `TRANSIENT_S`, no fields (its final state is
-/// the start of the Lyapunov twins).
+/// the start of the perturbed Lyapunov continuation).
 pub fn spin_up(scene: &Scene) -> Scene {
     let mut s = no_fields(scene);
     s.run.t_end_s = TRANSIENT_S;
     s
 }
 
-/// The two Lyapunov continuations from the spin-up's final state: as it is,
-/// and with `c += TWIN_OFFSET cos(π x / L)`.
-pub fn twins(scene: &Scene, spin_key: &str, state: &State) -> Result<[Job; 2], FigError> {
+/// The perturbed Lyapunov continuation from the spin-up's final state:
+/// `c += TWIN_OFFSET cos(π x / L)`. Its unperturbed partner is the main
+/// run itself after `TRANSIENT_S`: the spin-up is the main scene stopped
+/// there, and a run continued from a state retraces the uninterrupted run
+/// bit for bit (the scheme is one-step and the model autonomous;
+/// `solver::record` tests).
+pub fn twin(scene: &Scene, spin_key: &str, state: &State) -> Result<Job, FigError> {
     let model = Model::new(scene.params.clone())?;
     let l = scene.params.length_um;
     let mut p = state.clone();
     for (c, x) in p.c.iter_mut().zip(&model.grid.x_um) {
         *c += TWIN_OFFSET * (std::f64::consts::PI * x / l).cos();
     }
-    let cont = no_fields(scene);
-    Ok([
-        Job {
-            scene: cont.clone(),
-            start: Some(Start {
-                parent_key: spin_key.to_string(),
-                label: "unperturbed".into(),
-                state: state.clone(),
-            }),
-        },
-        Job {
-            scene: cont,
-            start: Some(Start {
-                parent_key: spin_key.to_string(),
-                label: format!("c += {TWIN_OFFSET:e} cos(pi x / L)"),
-                state: p,
-            }),
-        },
-    ])
+    Ok(Job {
+        scene: no_fields(scene),
+        start: Some(Start {
+            parent_key: spin_key.to_string(),
+            label: format!("c += {TWIN_OFFSET:e} cos(pi x / L)"),
+            state: p,
+        }),
+    })
 }
 
 /// A least-squares fit of the log separation.
@@ -204,13 +199,10 @@ fn after(t: &[f64], y: &[f64], t_cut: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Compute Fig. 4 from its run, the two Lyapunov continuations and Fig. 1's run.
-pub fn compute(
-    main: &RunData,
-    twin_a: &RunData,
-    twin_b: &RunData,
-    regular: &RunData,
-) -> Result<Fig4, FigError> {
+/// Compute Fig. 4 from its run, the perturbed Lyapunov continuation
+/// `twin` (its partner is `main` after `TRANSIENT_S`, [`twin`]) and
+/// Fig. 1's run.
+pub fn compute(main: &RunData, twin: &RunData, regular: &RunData) -> Result<Fig4, FigError> {
     let crit = Criteria::default();
     let t = main.t();
     let x = main.col(|o| o.position_um);
@@ -228,21 +220,18 @@ pub fn compute(
     let rmodes = excited_modes_after(&rt, &rx, r_cut, &crit)?;
     let regular_spectrum = power_spectrum(&after(&rt, &rx, r_cut), regular.scene.run.sample_s)?;
     // Lyapunov
-    let ta = twin_a.t();
-    let xa_ = twin_a.col(|o| o.position_um);
-    let xb_ = twin_b.col(|o| o.position_um);
-    if xa_.len() != xb_.len() {
-        return Err(FigError::Other("fig4: the twins differ in sampling".into()));
+    let tb = twin.t();
+    let xb_ = twin.col(|o| o.position_um);
+    // The unperturbed partner: the main run's samples at the twin's times.
+    let ta = after(&t, &t, tb.first().copied().unwrap_or(f64::INFINITY));
+    let xa_ = after(&t, &x, tb.first().copied().unwrap_or(f64::INFINITY));
+    if xa_.len() != xb_.len() || ta.iter().zip(&tb).any(|(a, b)| (a - b).abs() > 1e-6) {
+        return Err(FigError::Other(
+            "fig4: the perturbed continuation and the main run differ in sampling".into(),
+        ));
     }
     let d: Vec<f64> = xa_.iter().zip(&xb_).map(|(a, b)| (a - b).abs()).collect();
     let env = envelope(&ta, &d, BLOCK_S);
-    // The unperturbed continuation must retrace the main run.
-    let main_after = after(&t, &x, TRANSIENT_S);
-    let retrace = main_after
-        .iter()
-        .zip(&xa_)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0f64, f64::max);
     let amp = amplitude(&t, &x, TRANSIENT_S, t_end).ok_or_else(|| missing("the amplitude"))?;
     let fit = lyapunov_fit(&env, TRANSIENT_S, SATURATION_FRACTION * amp);
     let mut n = BTreeMap::new();
@@ -274,7 +263,6 @@ pub fn compute(
         mean_abs(&rt, &rv, r_cut, r_end).ok_or_else(|| missing("the Pe 6 mean speed"))?,
     );
     n.insert("initial_separation".into(), TWIN_OFFSET);
-    n.insert("continuation_retrace_um".into(), retrace);
     n.insert(
         "final_separation_um".into(),
         env.last().map(|e| e.1).unwrap_or(f64::NAN),
@@ -424,24 +412,41 @@ pub fn plot_separation(f: &Fig4, stem: &std::path::Path) -> Result<(), FigError>
     Ok(())
 }
 
-/// The target: the Pe 9.5 run and its twin (cache), Fig. 1's run (cache),
+/// The target: the Pe 9.5 run, its spin-up and perturbed continuation
+/// (cache), Fig. 1's run (cache),
 /// data, plots, summary.
 pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let scene = load_scene(ID)?;
     let reg_scene = load_scene(fig1::ID)?;
-    let mut runs: Vec<Cached> = ctx.cache.run_many(
-        &[scene.clone(), spin_up(&scene), reg_scene],
-        ctx.force,
-        ctx.jobs,
-    )?;
-    let spin_state = runs[1]
-        .data
-        .final_state
-        .clone()
-        .ok_or_else(|| FigError::Other("fig4: spin-up has no final state".into()))?;
-    let tw = twins(&scene, &runs[1].key, &spin_state)?;
-    runs.extend(ctx.cache.run_jobs(&tw, ctx.force, ctx.jobs)?);
-    let f = compute(&runs[0].data, &runs[3].data, &runs[4].data, &runs[2].data)?;
+    // Two chains side by side: the main run (and Fig. 1's, cached), and the
+    // spin-up followed by the perturbed continuation from its final state.
+    let jobs = ctx.jobs.max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.min(2))
+        .build()
+        .map_err(|e| FigError::Other(format!("thread pool: {e}")))?;
+    let (main_runs, chain) = pool.install(|| {
+        rayon::join(
+            || {
+                ctx.cache
+                    .run_many(&[scene.clone(), reg_scene], ctx.force, 1)
+            },
+            || -> Result<[Cached; 2], FigError> {
+                let spin = ctx.cache.run(&spin_up(&scene), ctx.force)?;
+                let state =
+                    spin.data.final_state.clone().ok_or_else(|| {
+                        FigError::Other("fig4: spin-up has no final state".into())
+                    })?;
+                let job = twin(&scene, &spin.key, &state)?;
+                let tw = ctx.cache.run_job(&job, ctx.force)?;
+                Ok([spin, tw])
+            },
+        )
+    });
+    let mut runs: Vec<Cached> = main_runs?;
+    runs.extend(chain?);
+    // runs: main, Fig. 1, spin-up, perturbed continuation.
+    let f = compute(&runs[0].data, &runs[3].data, &runs[1].data)?;
     let dir = data_dir(ID);
     let (ts, fields, spec, sep) = (
         dir.join("timeseries.parquet"),
