@@ -400,14 +400,28 @@ fn the_antisymmetric_branch_at_gamma_0_ends_at_a_fold_below_pe_9() {
     let k = pts.len();
     assert!(k >= 4, "{}", run.stop);
     let (before, top, after) = (&pts[k - 3], &pts[k - 2], &pts[k - 1]);
-    assert!(before.pe < top.pe && after.pe < top.pe, "a turn in Pe");
+    // The fold lies between the last two points (the tangent's Pe component
+    // changes sign there), above both in Pe, and the branch rose before it.
+    let coarse = &run.folds[0];
+    assert!(before.pe < top.pe, "a rise in Pe before the turn");
+    assert!(
+        coarse.pe + coarse.pe_error >= top.pe.max(after.pe),
+        "fold {} ± {} below the points around it ({}, {})",
+        coarse.pe,
+        coarse.pe_error,
+        top.pe,
+        after.pe
+    );
+    // At the fold the non-trivial real multiplier closest to +1 is positive.
+    assert_eq!(coarse.multiplier_argument_rad, 0.0, "{coarse:?}");
     // The fold against a second, independent location: the same branch
     // continued from the two points before the turn with a quarter of the
-    // coarse run's last step. Each vertex carries the parabola's
-    // interpolation error (Fold::pe_error, from the third divided
-    // difference; the fine run's is about 4³ times smaller): the two agree
-    // within the sum.
-    let coarse = &run.folds[0];
+    // coarse run's last step. Both locate the root of the same test function
+    // of the same discrete problem, so they differ by the root finder's and
+    // the corrector's errors only: each Fold::pe_error (the final bracket's
+    // Pe spread plus the Newton estimate of the point's Pe error) bounds its
+    // own, and the two agree within the sum. The step does not enter that
+    // estimate, so the fine one need not be smaller.
     let h = after.s - top.s;
     let fine_opts = ContinuationOptions {
         ds_max: 0.25 * h,
@@ -436,7 +450,7 @@ fn the_antisymmetric_branch_at_gamma_0_ends_at_a_fold_below_pe_9() {
     .unwrap();
     assert_eq!(fine.folds.len(), 1, "{}", fine.stop);
     let f = &fine.folds[0];
-    let (ec, ef) = (coarse.pe_error.unwrap(), f.pe_error.unwrap());
+    let (ec, ef) = (coarse.pe_error, f.pe_error);
     eprintln!(
         "fold: coarse {:.7} ± {ec:.2e} (step {h:.3e}), fine {:.7} ± {ef:.2e} ({} points); difference {:.2e}",
         coarse.pe,
@@ -449,10 +463,6 @@ fn the_antisymmetric_branch_at_gamma_0_ends_at_a_fold_below_pe_9() {
         "coarse fold {} ± {ec}, fine {} ± {ef}",
         coarse.pe,
         f.pe
-    );
-    assert!(
-        ef < ec,
-        "the fine estimate {ef} is not below the coarse {ec}"
     );
     let unstable = |o: &solver::orbit::Orbit| {
         o.floquet

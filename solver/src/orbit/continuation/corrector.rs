@@ -28,12 +28,15 @@ pub(super) struct Corrected {
 
 /// The parts of the bordered Jacobian that a neighbouring point can reuse
 /// (chord): `Bᵀ (DP) B` of the map closed and `Q_Wᵀ ∂P/∂Pe`.
+#[derive(Clone)]
 pub(super) struct Jac {
     mb: Dense,
     dp: Vec<f64>,
 }
 
-/// The pseudo-arclength corrector from the predictor `(y, tau, pe)`.
+/// The pseudo-arclength corrector from the predictor `(y, tau, pe)`, with
+/// `steps` steps per period (by default from the predictor's period and the
+/// target step).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn correct(
     base: &Params,
@@ -47,11 +50,12 @@ pub(super) fn correct(
     opts: &ShootingOptions,
     kind: MapKind,
     reuse: Option<&Jac>,
+    steps: Option<usize>,
 ) -> Result<Corrected> {
     let m = basis.w_dim();
     let n = basis.n;
     let xc = hss_origin(n, base.c0);
-    let steps = steps_for(z.1 * t_h, opts.dt_s);
+    let steps = steps.unwrap_or_else(|| steps_for(z.1 * t_h, opts.dt_s));
     let mut lu: Option<Lu> = None;
     let mut jac = reuse.map(|j| Jac {
         mb: j.mb.clone(),

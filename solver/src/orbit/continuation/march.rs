@@ -3,7 +3,9 @@
 //! way (multipliers leaving the unit circle, folds).
 
 use super::corrector::{correct, Jac};
-use super::events::{fold_of, locate, unstable_counts};
+use super::events::{locate, unstable_counts};
+use super::fold::{locate_fold, real_multiplier_nearest_one, End, Setting};
+use super::tangent::exact_tangent;
 use super::types::{BranchPoint, ContinuationOptions, Crossing, Fold};
 use crate::error::Result;
 use crate::model::Model;
@@ -27,9 +29,12 @@ pub(super) fn unit(v: &mut [f64]) {
 pub(super) struct ArcStart<'a> {
     /// The basis the orbits are sought in.
     pub(super) basis: &'a Basis,
-    /// A point of the branch before `prev` (`(s, Pe, T)`, `s < 0`): for a
-    /// fold between `prev` and the first new point.
-    pub(super) before: Option<(f64, f64, f64)>,
+    /// The start is a known orbit (not a Hopf point).
+    pub(super) from_known: bool,
+    /// The test function `ψ` (the tangent's Pe component) at `prev`: 0 at a
+    /// Hopf point (no fold before the first point), the first secant's Pe
+    /// component from two known orbits.
+    pub(super) psi0: f64,
     /// The period scale `T_ref` (s).
     pub(super) t_ref: f64,
     /// The previous point `(y, τ, Pe)`.
@@ -58,7 +63,8 @@ pub(super) fn march(
 ) -> Result<Marched> {
     let ArcStart {
         basis,
-        before,
+        from_known,
+        psi0,
         t_ref: t_h,
         mut prev,
         mut tangent,
@@ -68,11 +74,10 @@ pub(super) fn march(
     let mut points: Vec<BranchPoint> = Vec::new();
     let mut crossings = Vec::new();
     let mut folds = Vec::new();
-    // (arclength position, Pe, period) of the start and of every point,
-    // for the fold's parabola.
-    let mut trail: Vec<(f64, f64, f64)> = before.into_iter().collect();
-    trail.push((0.0, prev.2, prev.1 * t_h));
-    let start_known = before.is_some();
+    let start_known = from_known;
+    // The test function at `prev` and the arclength position of `prev`.
+    let mut psi_prev = psi0;
+    let mut s_now = 0.0;
     // The last point's Jacobian, reused by the next corrector (chord).
     let mut last_jac: Option<Jac> = None;
     let mut stop = format!("{} points", opts.max_points);
@@ -98,6 +103,7 @@ pub(super) fn march(
             &opts.shooting,
             branch.map_kind(),
             last_jac.as_ref(),
+            None,
         );
         let c = match res {
             Ok(c) => c,
@@ -117,8 +123,6 @@ pub(super) fn march(
         let iters = c.shot.iterations;
         // Jacobians formed in this corrector besides the closing monodromy.
         let refreshed = c.shot.tangent_maps.saturating_sub(1);
-        last_jac = Some(c.jac);
-        let orbit = Orbit::from_shot(&model, basis, branch, c.shot, "ars443")?;
         // Secant tangent.
         let mut t: (Vec<f64>, f64, f64) = (
             c.y.iter().zip(&prev.0).map(|(a, b)| a - b).collect(),
@@ -129,9 +133,62 @@ pub(super) fn march(
         t.0.iter_mut().for_each(|v| *v /= s);
         t.1 /= s;
         t.2 /= s;
-        // A fold: Pe went up to `prev` and down from it (or the reverse).
-        let turned = tangent.2 * t.2 < 0.0;
+        // The test function: the exact tangent's Pe component, the tangent
+        // oriented along the direction of travel (the secant from `prev`).
+        let psi = exact_tangent(base, basis, t_h, &c, (&t.0, t.1, t.2), branch.map_kind())?
+            .v
+            .2;
+        // A fold: ψ changed sign between `prev` and the new point.
+        let fold = if psi_prev * psi < 0.0 {
+            let set = Setting {
+                basis,
+                branch,
+                t_h,
+                n_phase: &n_phase,
+                jac: last_jac.as_ref(),
+                steps: c.shot.steps,
+                opts: &opts.shooting,
+            };
+            let a = End {
+                y: &prev.0,
+                tau: prev.1,
+                pe: prev.2,
+                psi: psi_prev,
+            };
+            let b = End {
+                y: &c.y,
+                tau: c.tau,
+                pe: c.pe,
+                psi,
+            };
+            Some(locate_fold(base, &set, &a, &b))
+        } else {
+            None
+        };
+        psi_prev = psi;
         tangent = t;
+        last_jac = Some(c.jac);
+        let orbit = Orbit::from_shot(&model, basis, branch, c.shot, "ars443")?;
+        // A fold that could not be located by its test function: the
+        // extreme of the two points around it, their Pe difference its
+        // error.
+        let fold = fold.map(|f| {
+            f.unwrap_or_else(|_| {
+                let (modulus, arg) = real_multiplier_nearest_one(&orbit);
+                Fold {
+                    pe: if psi > 0.0 {
+                        prev.2.min(c.pe)
+                    } else {
+                        prev.2.max(c.pe)
+                    },
+                    pe_error: (c.pe - prev.2).abs(),
+                    period_s: orbit.period_s,
+                    multiplier_modulus: modulus,
+                    multiplier_argument_rad: arg,
+                    evaluations: 0,
+                }
+            })
+        });
         let mut f = {
             let mut map = FlowMap::new(&model, ars443())?;
             basis.w_coords(&map.rhs(&orbit.x0)?)
@@ -188,16 +245,14 @@ pub(super) fn march(
                 orbit.floquet.trivial_distance
             );
         }
-        let s_now = trail.last().map_or(0.0, |p| p.0) + ds;
-        trail.push((s_now, c.pe, orbit.period_s));
+        s_now += ds;
         prev = (c.y, c.tau, c.pe);
         points.push(BranchPoint {
             s: s_now,
             pe: c.pe,
             orbit,
         });
-        if turned && trail.len() >= 3 {
-            let f = fold_of(&trail[trail.len().saturating_sub(4)..]);
+        if let Some(f) = fold {
             let pe = f.pe;
             folds.push(f);
             if stop_at_fold {

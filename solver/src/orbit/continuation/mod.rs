@@ -25,23 +25,29 @@
 //!
 //! [`continue_from`] starts the same predictor–corrector ([`march`]) from
 //! two known orbits of a branch instead of its Hopf point (first tangent
-//! their secant) and can stop at the first fold: where the secant's Pe
+//! their secant) and can stop at the first fold: where the tangent's Pe
 //! component changes sign, the branch has turned back in Pe (a saddle-node
-//! of periodic orbits), located as the vertex of the parabola `Pe(s)`
-//! through the three points around it ([`Fold`]; every run records its
-//! folds).
+//! of periodic orbits). Every point carries the test function `ψ = t_Pe`,
+//! the Pe component of its exact unit tangent (the null vector of the
+//! bordered Jacobian without the arclength row; two plain maps and one LU
+//! a point); where `ψ` changes sign between two points the fold is located
+//! as its root by Illinois regula falsi in the arclength ([`Fold`]; every
+//! run records its folds).
 //!
 //! Parts: `start` (the two starts, from the Hopf point and from two known
 //! orbits), `march` (the predictor–corrector loop and its step control),
-//! `corrector` (the chord corrector on the bordered system), `events`
-//! (multipliers leaving the unit circle, folds) and `types` (settings and
-//! results).
+//! `corrector` (the chord corrector on the bordered system), `tangent` (the
+//! exact tangent), `fold` (the fold as the root of `ψ`), `events`
+//! (multipliers leaving the unit circle) and `types` (settings and results).
 
 mod corrector;
 mod events;
+mod fold;
 mod march;
 mod start;
+mod tangent;
 mod types;
 
+pub use fold::{real_multiplier_nearest_one, FOLD_S_TOL};
 pub use start::{continue_branch, continue_from, hopf_mode};
 pub use types::{BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known};

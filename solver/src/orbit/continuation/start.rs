@@ -88,7 +88,8 @@ pub fn continue_branch(
     let m = basis.w_dim();
     let start = ArcStart {
         basis: &basis,
-        before: None,
+        from_known: false,
+        psi0: 0.0,
         t_ref: t_h,
         prev: (vec![0.0; m], 1.0, pe_h),
         tangent: (t_y, 0.0, 0.0),
@@ -161,7 +162,8 @@ pub fn continue_from(
     unit(&mut n_phase);
     let start = ArcStart {
         basis: &basis,
-        before: Some((-dist, a.pe, a.period_s)),
+        from_known: true,
+        psi0: t.2,
         t_ref,
         prev: (yb, 1.0, b.pe),
         tangent: t,

@@ -64,6 +64,9 @@ pub struct Crossing {
     pub argument_rad: f64,
     /// Period there (s).
     pub period_s: f64,
+    /// The last secant step in Pe (`|ΔPe|` between the last two iterates):
+    /// the located Pe's error estimate in the discrete problem.
+    pub pe_error: f64,
 }
 
 /// A computed branch.
@@ -96,21 +99,25 @@ pub struct Known<'a> {
     pub period_s: f64,
 }
 
-/// Where a branch turns in Pe.
+/// Where a branch turns in Pe: the root of the test function `ψ = t_Pe`,
+/// the Pe component of the exact unit tangent (`continuation::fold`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Fold {
-    /// Pe of the turning point: the vertex of the parabola `Pe(s)` through
-    /// the three branch points around it (`s` their arclength positions).
+    /// Pe of the turning point.
     pub pe: f64,
-    /// Estimate of the vertex's error in Pe: the parabola's interpolation
-    /// error `|Pe'''| / 6 · max |(s - s_0)(s - s_1)(s - s_2)|` over the three
-    /// points' span, `Pe'''` from the third divided difference with the
-    /// point before them (`None` with only three points). The vertex and the
-    /// true turning point differ by at most that much (the interpolant's
-    /// error at either), so a run with steps `h/k` has it `k³` times smaller.
-    pub pe_error: Option<f64>,
-    /// Largest Pe among the computed points (the fold lies within a step of it).
-    pub pe_max_point: f64,
-    /// Period of the point with the largest Pe (s).
+    /// Estimate of the located Pe's error: the spread of Pe over the root
+    /// finder's final bracket (and the returned point) plus the Newton
+    /// correction's Pe component at the returned point (its error to first
+    /// order in the corrector's residual). The error of the discrete
+    /// problem's fold, not of the model's (that is `N` and `dt` refinement).
+    pub pe_error: f64,
+    /// Period there (s).
     pub period_s: f64,
+    /// Modulus of the non-trivial real multiplier closest to +1 there (NaN
+    /// without a real one).
+    pub multiplier_modulus: f64,
+    /// Its argument (rad; 0 for a positive multiplier).
+    pub multiplier_argument_rad: f64,
+    /// Corrections spent locating it.
+    pub evaluations: usize,
 }
