@@ -37,6 +37,9 @@ enum Command {
     Orbit(crate::orbit_cmd::OrbitArgs),
     /// Continue an orbit branch in Pe from its Hopf point; writes Parquet.
     Continue(crate::orbit_cmd::ContinueArgs),
+    /// One bifurcation curve in (γ, Pe) (Hopf, torus, period-doubling or
+    /// fold points over a γ grid); writes Parquet.
+    Curve(crate::curve_cmd::CurveArgs),
     /// Build one figure target (fig1, fig2, fig4, fig5, appendix_b, report).
     Figure {
         /// Target id.
@@ -220,6 +223,7 @@ pub fn main() -> ExitCode {
         Command::Stability(a) => stability_cmd(a),
         Command::Orbit(a) => crate::orbit_cmd::orbit_cmd(a),
         Command::Continue(a) => crate::orbit_cmd::continue_cmd(a),
+        Command::Curve(a) => crate::curve_cmd::curve_cmd(a),
         Command::Figure { id, opts } if opts.shard.is_some() || opts.merge.is_some() => {
             if id != crate::figs::fig3::ID {
                 Err(FigError::Other(format!(

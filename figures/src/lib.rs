@@ -5,6 +5,7 @@
 
 pub mod bench;
 pub mod cli;
+pub mod curve_cmd;
 pub mod error;
 pub mod figs;
 pub mod io;

@@ -49,5 +49,5 @@ mod tangent;
 mod types;
 
 pub use fold::{real_multiplier_nearest_one, FOLD_S_TOL};
-pub use start::{continue_branch, continue_from, hopf_mode};
+pub use start::{continue_branch, continue_branch_until, continue_from, hopf_mode};
 pub use types::{BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known};

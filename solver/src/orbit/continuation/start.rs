@@ -66,6 +66,19 @@ pub fn continue_branch(
     pe_max: f64,
     opts: &ContinuationOptions,
 ) -> Result<BranchRun> {
+    continue_branch_until(base, branch, pe_min, pe_max, opts, false)
+}
+
+/// [`continue_branch`], and with `stop_at_fold` stopping at the first fold
+/// (as [`continue_from`]).
+pub fn continue_branch_until(
+    base: &Params,
+    branch: Branch,
+    pe_min: f64,
+    pe_max: f64,
+    opts: &ContinuationOptions,
+    stop_at_fold: bool,
+) -> Result<BranchRun> {
     let crit = critical_pe(base, branch.class(), 0.0, 40.0, 0.5, 1e-9)?;
     let pe_h = crit.pe_cr.ok_or_else(|| {
         Error::Invalid(format!(
@@ -96,7 +109,8 @@ pub fn continue_branch(
         n_phase,
         ds: opts.ds0,
     };
-    let (points, crossings, folds, stop) = march(base, branch, start, pe_min, pe_max, opts, false)?;
+    let (points, crossings, folds, stop) =
+        march(base, branch, start, pe_min, pe_max, opts, stop_at_fold)?;
     Ok(BranchRun {
         branch,
         pe_hopf: pe_h,

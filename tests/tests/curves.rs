@@ -1,0 +1,279 @@
+//! `porodrop curve` (figures::curve_cmd): its points against independent
+//! computations, and its refusal of bad input.
+
+use figures::curve_cmd::{curve_cmd, points_at, validate, CurveArgs, CurveKind, CurveSpec};
+use solver::orbit::Branch;
+use solver::stability::{modes, Symmetry};
+use solver::{Model, Params};
+
+/// The flags of a curve at γ in `[1e-5, 1e-4]` (defaults otherwise).
+fn args(kind: &str, orbit: &str, out: &std::path::Path) -> CurveArgs {
+    CurveArgs {
+        kind: kind.into(),
+        orbit: orbit.into(),
+        gamma_min: 1e-5,
+        gamma_max: 1e-4,
+        per_decade: 4,
+        include_zero: false,
+        pe_min: 4.0,
+        pe_max: 13.0,
+        n: 32,
+        dt: 0.05,
+        refine: false,
+        jobs: Some(1),
+        out: out.to_path_buf(),
+    }
+}
+
+fn spec(kind: &str, orbit: &str, pe_max: f64) -> CurveSpec {
+    let mut a = args(kind, orbit, std::path::Path::new("unused.parquet"));
+    a.pe_max = pe_max;
+    validate(&a).unwrap()
+}
+
+/// The leading growth rate (1/s) of `class` at `pe` from the full `2N`
+/// spectrum of the HSS Jacobian (`stability::modes`), not the class block.
+fn growth(gamma: f64, class: Symmetry, pe: f64) -> f64 {
+    let model = Model::new(Params {
+        gamma,
+        pe,
+        n: 32,
+        ..Params::default()
+    })
+    .unwrap();
+    modes(&model)
+        .unwrap()
+        .iter()
+        .find(|m| m.symmetry == class)
+        .map(|m| m.growth_rate_1_s)
+        .unwrap()
+}
+
+/// The Hopf curve at γ 1e-5 and 1e-4 (both classes) against plain
+/// bisection to 1e-12 on the leading growth rate of the class, taken from
+/// the full spectrum of the HSS Jacobian. The same eigenvalue problem (the
+/// class block there, the whole Jacobian here) with a different root search
+/// (Illinois regula falsi on a scan's bracket there, bisection here); the
+/// two agree within the curve's `pe_error` plus the bisection's half-width.
+#[test]
+fn hopf_points_match_bisection_of_the_full_spectrum() {
+    let s = spec("hopf", "hss", 13.0);
+    for gamma in [1e-5, 1e-4] {
+        let (rows, notes) = points_at(&s, gamma, 32, 0.05);
+        assert_eq!(rows.len(), 2, "{notes:?}");
+        for r in &rows {
+            assert_eq!(r.kind, "hopf");
+            let class = r.class;
+            let (mut lo, mut hi) = (r.pe - 0.05, r.pe + 0.05);
+            assert!(growth(gamma, class, lo) < 0.0 && growth(gamma, class, hi) > 0.0);
+            while hi - lo > 1e-12 {
+                let mid = 0.5 * (lo + hi);
+                if growth(gamma, class, mid) > 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let pe = 0.5 * (lo + hi);
+            let tol = r.pe_error + 0.5 * (hi - lo);
+            assert!(
+                (r.pe - pe).abs() <= tol,
+                "γ {gamma:e} {class:?}: curve {} ± {}, bisection {pe}",
+                r.pe,
+                r.pe_error
+            );
+        }
+    }
+}
+
+/// The torus point of the symmetric curve at γ 1e-5 (N 32) against the
+/// crossing of the `bifurcation` target's own continuation (its settings,
+/// `figures::figs::bifurcation::options()`, N 32): the two continuations
+/// take different steps and so bracket the crossing differently; each
+/// locates it by secant steps on `|μ| - 1` with its last step as its error
+/// estimate, and the two agree within the sum. The located multiplier is a
+/// complex pair on the unit circle.
+#[test]
+fn the_torus_point_at_gamma_1e5_matches_the_bifurcation_target() {
+    let pe_max = 7.0;
+    let s = spec("torus", "symmetric", pe_max);
+    let (rows, notes) = points_at(&s, 1e-5, 32, 0.05);
+    assert_eq!(rows.len(), 1, "{rows:?} {notes:?}");
+    let r = &rows[0];
+    let p = Params {
+        gamma: 1e-5,
+        n: figures::figs::bifurcation::N,
+        ..Params::default()
+    };
+    let run = solver::orbit::continuation::continue_branch(
+        &p,
+        Branch::Symmetric,
+        0.0,
+        pe_max,
+        &figures::figs::bifurcation::options(),
+    )
+    .unwrap();
+    let c = run
+        .crossings
+        .iter()
+        .find(|c| figures::curve_cmd::crossing_kind(c) == Some(CurveKind::Torus))
+        .unwrap_or_else(|| panic!("{:?}", run.crossings));
+    assert_eq!(c.class, r.class);
+    eprintln!(
+        "torus: curve {:.8} ± {:.1e}, bifurcation {:.8} ± {:.1e}",
+        r.pe, r.pe_error, c.pe, c.pe_error
+    );
+    assert!(
+        (r.pe - c.pe).abs() <= r.pe_error + c.pe_error,
+        "curve {} ± {}, bifurcation {} ± {}",
+        r.pe,
+        r.pe_error,
+        c.pe,
+        c.pe_error
+    );
+    let arg = r.multiplier_argument_rad.abs();
+    assert!(arg > 0.0 && arg < std::f64::consts::PI, "{r:?}");
+}
+
+/// The first fold of the antisymmetric branch at γ 1e-6 (N 32, Pe ≈ 9.008),
+/// located as the root of the tangent's Pe component by the curve's own
+/// continuation (`curve_options`), against a second location: the branch
+/// continued from the two points before the fold with a quarter of the
+/// coarse run's last step. Both locate the root of the same test function
+/// of the same discrete problem (the steps per period the fold's period
+/// gives), so they differ by the root finder's and the corrector's errors,
+/// which each `Fold::pe_error` estimates: they agree within the sum. At the
+/// fold the real multiplier nearest +1 is positive.
+#[test]
+fn a_fold_matches_a_quarter_step_continuation() {
+    use solver::orbit::continuation::{
+        continue_branch_until, continue_from, ContinuationOptions, Known,
+    };
+    let p = Params {
+        gamma: 1e-6,
+        n: 32,
+        ..Params::default()
+    };
+    let opts = figures::curve_cmd::curve_options(0.05);
+    let run = continue_branch_until(&p, Branch::Antisymmetric, 0.0, 9.5, &opts, true).unwrap();
+    let coarse = run.folds.first().unwrap_or_else(|| panic!("{}", run.stop));
+    let pts = &run.points;
+    // The run stops at the fold, which lies between its last two points;
+    // the fine run starts from the two before the fold.
+    let j = pts.len() - 1;
+    assert!(j >= 2, "{}", run.stop);
+    let (a, b) = (&pts[j - 2], &pts[j - 1]);
+    let h = pts[j].s - pts[j - 1].s;
+    let fine_opts = ContinuationOptions {
+        ds_max: 0.25 * h,
+        ..opts.clone()
+    };
+    let known =
+        |q: &solver::orbit::continuation::BranchPoint| (q.pe, q.orbit.x0.clone(), q.orbit.period_s);
+    let (ka, kb) = (known(a), known(b));
+    let fine = continue_from(
+        &p,
+        Branch::Antisymmetric,
+        Known {
+            pe: ka.0,
+            x0: &ka.1,
+            period_s: ka.2,
+        },
+        Known {
+            pe: kb.0,
+            x0: &kb.1,
+            period_s: kb.2,
+        },
+        0.0,
+        9.5,
+        &fine_opts,
+        true,
+    )
+    .unwrap();
+    let f = fine
+        .folds
+        .first()
+        .unwrap_or_else(|| panic!("{}", fine.stop));
+    eprintln!(
+        "fold: coarse {:.10} ± {:.1e} (step {h:.3}), fine {:.10} ± {:.1e} ({} points, {} + {} corrections); difference {:.1e}",
+        coarse.pe,
+        coarse.pe_error,
+        f.pe,
+        f.pe_error,
+        fine.points.len(),
+        coarse.evaluations,
+        f.evaluations,
+        (coarse.pe - f.pe).abs()
+    );
+    assert!(
+        (coarse.pe - f.pe).abs() <= coarse.pe_error + f.pe_error,
+        "coarse {} ± {}, fine {} ± {}",
+        coarse.pe,
+        coarse.pe_error,
+        f.pe,
+        f.pe_error
+    );
+    assert_eq!(coarse.multiplier_argument_rad, 0.0, "{coarse:?}");
+}
+
+/// Bad input is refused by the validation, before any computation, with one
+/// error naming the flag (the binary prints it and exits with code 2, as
+/// for every `FigError::Other`), and `curve` writes no file.
+#[test]
+fn bad_input_is_refused_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("curve.parquet");
+    let cases: Vec<(CurveArgs, &str)> = vec![
+        (
+            CurveArgs {
+                gamma_min: 1e-4,
+                gamma_max: 1e-5,
+                ..args("hopf", "hss", &out)
+            },
+            "gamma-min",
+        ),
+        (args("saddle", "symmetric", &out), "--kind saddle"),
+        (
+            args("hopf", "symmetric", &out),
+            "--kind hopf --orbit symmetric",
+        ),
+        (args("torus", "hss", &out), "--kind torus --orbit hss"),
+        (args("fold", "sideways", &out), "--orbit sideways"),
+        (
+            CurveArgs {
+                per_decade: 0,
+                ..args("hopf", "hss", &out)
+            },
+            "--per-decade 0",
+        ),
+        (
+            CurveArgs {
+                per_decade: -3,
+                ..args("fold", "antisymmetric", &out)
+            },
+            "--per-decade -3",
+        ),
+        (
+            CurveArgs {
+                gamma_min: 0.0,
+                ..args("hopf", "hss", &out)
+            },
+            "gamma-min > 0",
+        ),
+    ];
+    for (a, needle) in cases {
+        let e = validate(&a).unwrap_err().to_string();
+        assert!(e.contains(needle), "`{e}` does not name `{needle}`");
+        let r = curve_cmd(a);
+        assert!(
+            matches!(r, Err(figures::figs::common::FigError::Other(_))),
+            "{r:?}"
+        );
+        assert!(!out.exists());
+    }
+    // The grid: K points a decade, both ends included, whole decades exact.
+    let s = spec("hopf", "hss", 13.0);
+    assert_eq!(s.gammas.len(), 5);
+    assert_eq!(s.gammas[0], 1e-5);
+    assert_eq!(s.gammas[4], 1e-4);
+}
