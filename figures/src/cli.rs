@@ -6,7 +6,7 @@
 //! nearest `Cargo.toml` with `[workspace]` beside `figures/scenes/`) or from
 //! `--root DIR`. Bad input, a usage error of clap included, gives one line
 //! `porodrop: error: …` naming what is wrong and exit code 2; a run that blows up gives exit code 1 with the time and
-//! cause. Nothing is written unless the run succeeded, and files are written
+//! cause; an orbit that does not exist where it was asked (`orbit`), exit code 3 with the computed reason. Nothing is written unless the run succeeded, and files are written
 //! atomically.
 
 use crate::figs::common::{fields_frame, provenance, timeseries_frame, FigError};
@@ -263,6 +263,7 @@ pub fn main() -> ExitCode {
             eprintln!("porodrop: error: {e}");
             match e {
                 FigError::Solver(solver::Error::BlowUp { .. }) => ExitCode::from(1),
+                FigError::NotFound(_) => ExitCode::from(3),
                 _ => ExitCode::from(2),
             }
         }

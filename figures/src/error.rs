@@ -17,6 +17,10 @@ pub enum FigError {
     /// Plotting failed.
     #[error("plot: {0}")]
     Plot(String),
+    /// What was asked for does not exist where it was asked, with the
+    /// computed reason (exit code 3; not bad input).
+    #[error("{0}")]
+    NotFound(String),
     /// Anything else.
     #[error("{0}")]
     Other(String),

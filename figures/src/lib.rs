@@ -10,6 +10,7 @@ pub mod error;
 pub mod figs;
 pub mod io;
 pub mod orbit_cmd;
+pub mod orbit_reach;
 pub mod plot;
 pub mod publish;
 pub mod revision;

@@ -1,13 +1,14 @@
 //! `porodrop orbit` and `porodrop continue`: periodic orbits, their Floquet
 //! multipliers and branches in Pe (solver::orbit).
 
+use crate::figs::branch_rows::{branch_frame, branch_rows};
 use crate::figs::common::FigError;
 use serde_json::json;
-use solver::orbit::continuation::{continue_branch, BranchRun, ContinuationOptions};
+use solver::orbit::continuation::{continue_branch, ContinuationOptions};
 use solver::orbit::floquet::Multiplier;
 use solver::orbit::leading::LeadingOptions;
 use solver::orbit::shooting::ShootingOptions;
-use solver::orbit::{guess, solve, solve_leading, Branch, Orbit};
+use solver::orbit::{guess, solve_leading, Branch, Orbit};
 use solver::stability::Symmetry;
 use solver::{Model, Params};
 use std::time::Instant;
@@ -24,13 +25,16 @@ pub struct OrbitArgs {
     /// Branch: symmetric or antisymmetric.
     #[arg(long, default_value = "symmetric")]
     pub branch: String,
-    /// Number of Chebyshev nodes.
-    #[arg(long, default_value_t = 48)]
-    pub n: usize,
+    /// Number of Chebyshev nodes [default: Fig. 3's resolution band at this
+    /// Pe: 48 up to Pe 10, 64 above].
+    #[arg(long)]
+    pub n: Option<usize>,
     /// Target time step of the period map (s).
     #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     pub dt: f64,
-    /// Longest simulation for the starting guess (s).
+    /// Longest simulation for the starting guess (s); where it finds no
+    /// orbit, the branch is continued from its Hopf point instead
+    /// (`figures::orbit_reach`).
     #[arg(long = "t-max", default_value_t = 20000.0, allow_hyphen_values = true)]
     pub t_max: f64,
     /// Only the leading multiplier per class, by Newton–Picard and subspace
@@ -114,23 +118,34 @@ pub fn orbit_cmd(a: OrbitArgs) -> Result<(), FigError> {
     let branch = Branch::parse(&a.branch)?;
     check_positive("dt", a.dt)?;
     check_positive("t-max", a.t_max)?;
+    if !(a.pe.is_finite() && a.gamma.is_finite()) {
+        return Err(FigError::Other(format!(
+            "--pe {} --gamma {}: must be finite",
+            a.pe, a.gamma
+        )));
+    }
+    let n = match a.n {
+        Some(n) => n,
+        None => crate::orbit_reach::band_n(a.pe)?,
+    };
     let p = Params {
         pe: a.pe,
         gamma: a.gamma,
-        n: a.n,
+        n,
         ..Params::default()
     };
     p.validate()?;
     let model = Model::new(p.clone())?;
-    let t0 = Instant::now();
-    let g = guess::from_simulation(&model, branch, a.dt, a.t_max)?;
-    let t_guess = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
     let opts = ShootingOptions {
         dt_s: a.dt,
         ..ShootingOptions::default()
     };
+    let t0 = Instant::now();
     if a.leading {
+        // Newton–Picard from a simulated guess only.
+        let g = guess::from_simulation(&model, branch, a.dt, a.t_max)?;
+        let t_guess = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
         let lo = solve_leading(
             &model,
             branch,
@@ -167,10 +182,12 @@ pub fn orbit_cmd(a: OrbitArgs) -> Result<(), FigError> {
         );
         return Ok(());
     }
-    let o = solve(&model, branch, &g.x, g.period_s, &opts)?;
-    let t_shoot = t1.elapsed().as_secs_f64();
+    let r = crate::orbit_reach::reach(&model, branch, &opts, a.t_max)?;
+    let o = r.orbit;
     let mut out = orbit_json(&o, &p);
-    out["timing_s"] = json!({"guess": t_guess, "shooting_and_floquet": t_shoot, "guess_simulated_s": g.simulated_s});
+    out["route"] = json!(r.route);
+    out["timing_s"] =
+        json!({"total": t0.elapsed().as_secs_f64(), "guess_simulated_s": r.simulated_s});
     if a.json {
         println!("{out}");
     } else {
@@ -218,99 +235,6 @@ pub struct ContinueArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-}
-
-/// One branch point as stored (cache) and written (Parquet).
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct BranchRow {
-    /// Substrate friction γ (kg/s).
-    pub gamma_kg_s: f64,
-    /// Péclet number.
-    pub pe: f64,
-    /// Branch name.
-    pub branch: String,
-    /// Period (s).
-    pub period_s: f64,
-    /// Half peak-to-peak of `X(0, t)` (µm).
-    pub position_amplitude_um: f64,
-    /// Half peak-to-peak of `c(0, t)`.
-    pub c_amplitude: f64,
-    /// All non-trivial multipliers inside the unit circle.
-    pub stable: bool,
-    /// Leading symmetric-class multiplier: modulus and argument (rad).
-    pub lead_sym: (f64, f64),
-    /// Leading antisymmetric-class multiplier: modulus and argument (rad).
-    pub lead_anti: (f64, f64),
-    /// Largest distance of a trivial multiplier from 1.
-    pub trivial_distance: f64,
-    /// Shooting residual.
-    pub newton_residual: f64,
-    /// Step of the period map (s).
-    pub dt_s: f64,
-}
-
-/// The rows of a branch run at friction `gamma`.
-pub fn branch_rows(gamma: f64, run: &BranchRun) -> Vec<BranchRow> {
-    run.points
-        .iter()
-        .map(|p| {
-            let o = &p.orbit;
-            let l = |c| {
-                o.floquet
-                    .leading(c)
-                    .map_or((f64::NAN, f64::NAN), |m: &Multiplier| {
-                        (m.modulus, m.argument_rad)
-                    })
-            };
-            BranchRow {
-                gamma_kg_s: gamma,
-                pe: p.pe,
-                branch: o.branch.name().to_string(),
-                period_s: o.period_s,
-                position_amplitude_um: o.position_amplitude_um,
-                c_amplitude: o.c_amplitude,
-                stable: o.floquet.stable(),
-                lead_sym: l(Symmetry::Symmetric),
-                lead_anti: l(Symmetry::Antisymmetric),
-                trivial_distance: o.floquet.trivial_distance,
-                newton_residual: o.residual,
-                dt_s: o.dt_s,
-            }
-        })
-        .collect()
-}
-
-/// One row per branch point: the columns documented in data/README.md
-/// (`bifurcation/branches.parquet`).
-pub fn branch_frame(rows: &[BranchRow]) -> Result<polars::prelude::DataFrame, FigError> {
-    use polars::prelude::{Column, DataFrame};
-    let f = |name: &str, g: &dyn Fn(&BranchRow) -> f64| {
-        Column::new(name.into(), rows.iter().map(g).collect::<Vec<f64>>())
-    };
-    Ok(DataFrame::new_infer_height(vec![
-        f("gamma_kg_s", &|r| r.gamma_kg_s),
-        f("pe", &|r| r.pe),
-        Column::new(
-            "branch".into(),
-            rows.iter()
-                .map(|r| r.branch.clone())
-                .collect::<Vec<String>>(),
-        ),
-        f("period_s", &|r| r.period_s),
-        f("position_amplitude_um", &|r| r.position_amplitude_um),
-        f("c_amplitude", &|r| r.c_amplitude),
-        Column::new(
-            "stable".into(),
-            rows.iter().map(|r| r.stable).collect::<Vec<bool>>(),
-        ),
-        f("lead_sym_modulus", &|r| r.lead_sym.0),
-        f("lead_sym_argument_rad", &|r| r.lead_sym.1),
-        f("lead_anti_modulus", &|r| r.lead_anti.0),
-        f("lead_anti_argument_rad", &|r| r.lead_anti.1),
-        f("trivial_distance", &|r| r.trivial_distance),
-        f("newton_residual", &|r| r.newton_residual),
-        f("dt_s", &|r| r.dt_s),
-    ])?)
 }
 
 /// `porodrop continue`.

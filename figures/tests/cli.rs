@@ -256,3 +256,69 @@ fn a_good_run_writes_parquet_and_json() {
     // paper's 5.5), so a wrong sign or unit would fall outside.
     assert!(pe_cr > 5.0 && pe_cr < 6.0, "{v}");
 }
+
+/// `orbit` where the class has no branch at all (γ 1e-2: the HSS is stable
+/// for every Pe, no symmetric Hopf point in [0, 40]): exit code 3, one line
+/// naming both computations (the simulated approach and the Hopf search).
+#[test]
+fn orbit_without_a_branch_says_why_with_exit_code_3() {
+    let out = run(&[
+        "orbit",
+        "--pe",
+        "6",
+        "--gamma",
+        "1e-2",
+        "--branch",
+        "symmetric",
+        "--t-max",
+        "500",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "exit code: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "not one line: {err}");
+    assert!(lines[0].starts_with(PREFIX), "{err}");
+    assert!(
+        lines[0].contains("no stationary oscillation after 500 s"),
+        "{err}"
+    );
+    assert!(lines[0].contains("no symmetric Hopf point"), "{err}");
+}
+
+/// `orbit` at a bistable cell (γ 1e-5, Pe 7: the simulated approach from the
+/// HSS settles on the symmetric orbit) reaches the moving orbit by
+/// continuation from its Hopf point: a converged orbit (residual, trivial
+/// multipliers at 1) that the Floquet multipliers call stable, as the
+/// attractor map finds that cell. N 32 keeps it short.
+#[test]
+fn orbit_reaches_a_moving_orbit_the_hss_does_not_attract_to() {
+    let out = run(&[
+        "orbit",
+        "--pe",
+        "7",
+        "--gamma",
+        "1e-5",
+        "--n",
+        "32",
+        "--branch",
+        "antisymmetric",
+        "--t-max",
+        "2000",
+        "--json",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let route = v["route"].as_str().unwrap();
+    assert!(
+        route.starts_with("continued from the Hopf point"),
+        "{route}"
+    );
+    assert_eq!(v["verdict"], "stable", "{v}");
+    assert!(v["newton_residual"].as_f64().unwrap() < 1e-8, "{v}");
+    assert!(
+        v["trivial_multiplier_distance"].as_f64().unwrap() < 1e-6,
+        "{v}"
+    );
+}

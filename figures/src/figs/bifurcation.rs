@@ -14,8 +14,8 @@
 //! `data/cache/bifurcation-<hash>.json`, keyed by
 //! [`crate::revision::key`] of the parameters and the options.
 
+use super::branch_rows::{branch_frame, branch_rows, BranchRow};
 use super::common::*;
-use crate::orbit_cmd::{branch_frame, branch_rows, BranchRow};
 use crate::plot::{save_png_svg, Figure, LinePanel, LineStyle, Series, DEFAULT_SIZE};
 use plotters::style::RGBColor;
 use rayon::prelude::*;

@@ -8,6 +8,7 @@
 pub mod appendix_b;
 pub mod attractors;
 pub mod bifurcation;
+pub mod branch_rows;
 pub mod cache;
 pub mod common;
 pub mod fig1;
