@@ -366,6 +366,11 @@ pub fn points_at(
             return (rows, notes);
         }
     };
+    if spec.kind != CurveKind::Fold {
+        for u in &run.unlocated {
+            notes.push(format!("γ = {gamma:e} kg/s, N {n}: {u}"));
+        }
+    }
     if spec.kind == CurveKind::Fold {
         for f in run.folds.iter().filter(|f| in_range(f.pe)) {
             rows.push(row(

@@ -29,8 +29,6 @@ pub(super) fn unit(v: &mut [f64]) {
 pub(super) struct ArcStart<'a> {
     /// The basis the orbits are sought in.
     pub(super) basis: &'a Basis,
-    /// The start is a known orbit (not a Hopf point).
-    pub(super) from_known: bool,
     /// The test function `ψ` (the tangent's Pe component) at `prev`: 0 at a
     /// Hopf point (no fold before the first point), the first secant's Pe
     /// component from two known orbits.
@@ -47,8 +45,15 @@ pub(super) struct ArcStart<'a> {
     pub(super) ds: f64,
 }
 
-/// The march's points, crossings, folds and why it stopped.
-pub(super) type Marched = (Vec<BranchPoint>, Vec<Crossing>, Vec<Fold>, String);
+/// The march's points, crossings, folds, why it stopped, and the crossings
+/// that could not be located.
+pub(super) type Marched = (
+    Vec<BranchPoint>,
+    Vec<Crossing>,
+    Vec<Fold>,
+    String,
+    Vec<String>,
+);
 
 /// The predictor–corrector loop shared by [`super::continue_branch`] and
 /// [`super::continue_from`] (module docs of [`super`]).
@@ -63,7 +68,6 @@ pub(super) fn march(
 ) -> Result<Marched> {
     let ArcStart {
         basis,
-        from_known,
         psi0,
         t_ref: t_h,
         mut prev,
@@ -74,7 +78,7 @@ pub(super) fn march(
     let mut points: Vec<BranchPoint> = Vec::new();
     let mut crossings = Vec::new();
     let mut folds = Vec::new();
-    let start_known = from_known;
+    let mut unlocated = Vec::new();
     // The test function at `prev` and the arclength position of `prev`.
     let mut psi_prev = psi0;
     let mut s_now = 0.0;
@@ -216,12 +220,14 @@ pub(super) fn march(
                     );
                     match at {
                         Ok(x) => crossings.push(x),
-                        // From known orbits (the `attractors` rows) the
-                        // branch, not its crossings, is the aim: a crossing
-                        // that cannot be located (its shooting at fixed Pe
-                        // fails) is left out.
-                        Err(_) if start_known => {}
-                        Err(e) => return Err(e),
+                        // A crossing that cannot be located (its shooting at
+                        // fixed Pe fails) is left out of the crossings and
+                        // named with its bracket; the branch goes on.
+                        Err(e) => unlocated.push(format!(
+                            "a {class:?} multiplier left the unit circle between Pe {:.6} and {:.6} (not located: {e})",
+                            last.pe,
+                            c.pe
+                        )),
                     }
                 }
             }
@@ -270,5 +276,5 @@ pub(super) fn march(
             ds = (ds * opts.growth).min(opts.ds_max);
         }
     }
-    Ok((points, crossings, folds, stop))
+    Ok((points, crossings, folds, stop, unlocated))
 }

@@ -32,7 +32,10 @@
 //! bordered Jacobian without the arclength row; two plain maps and one LU
 //! a point); where `ψ` changes sign between two points the fold is located
 //! as its root by Illinois regula falsi in the arclength ([`Fold`]; every
-//! run records its folds).
+//! run records its folds). [`continue_branch_until`] stops the same way
+//! from a Hopf point. A multiplier that leaves the unit circle between two
+//! points but whose crossing cannot be located (its shooting at fixed Pe
+//! fails) is named in [`BranchRun::unlocated`], and the branch goes on.
 //!
 //! Parts: `start` (the two starts, from the Hopf point and from two known
 //! orbits), `march` (the predictor–corrector loop and its step control),

@@ -101,7 +101,6 @@ pub fn continue_branch_until(
     let m = basis.w_dim();
     let start = ArcStart {
         basis: &basis,
-        from_known: false,
         psi0: 0.0,
         t_ref: t_h,
         prev: (vec![0.0; m], 1.0, pe_h),
@@ -109,7 +108,7 @@ pub fn continue_branch_until(
         n_phase,
         ds: opts.ds0,
     };
-    let (points, crossings, folds, stop) =
+    let (points, crossings, folds, stop, unlocated) =
         march(base, branch, start, pe_min, pe_max, opts, stop_at_fold)?;
     Ok(BranchRun {
         branch,
@@ -119,6 +118,7 @@ pub fn continue_branch_until(
         crossings,
         folds,
         stop,
+        unlocated,
     })
 }
 
@@ -176,7 +176,6 @@ pub fn continue_from(
     unit(&mut n_phase);
     let start = ArcStart {
         basis: &basis,
-        from_known: true,
         psi0: t.2,
         t_ref,
         prev: (yb, 1.0, b.pe),
@@ -184,7 +183,7 @@ pub fn continue_from(
         n_phase,
         ds: (0.25 * dist).min(opts.ds_max),
     };
-    let (points, crossings, folds, stop) =
+    let (points, crossings, folds, stop, unlocated) =
         march(base, branch, start, pe_min, pe_max, opts, stop_at_fold)?;
     Ok(BranchRun {
         branch,
@@ -194,5 +193,6 @@ pub fn continue_from(
         crossings,
         folds,
         stop,
+        unlocated,
     })
 }

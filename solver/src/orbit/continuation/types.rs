@@ -86,6 +86,9 @@ pub struct BranchRun {
     pub folds: Vec<Fold>,
     /// Why the continuation stopped.
     pub stop: String,
+    /// Multipliers seen leaving the unit circle between two points whose
+    /// crossing could not be located, each with its bracket and the cause.
+    pub unlocated: Vec<String>,
 }
 
 /// A known orbit to continue from: its Pe, state `[u (µm); c]` and period (s).
