@@ -138,10 +138,11 @@ pub(super) fn march(
         t.1 /= s;
         t.2 /= s;
         // The test function: the exact tangent's Pe component, the tangent
-        // oriented along the direction of travel (the secant from `prev`).
-        let psi = exact_tangent(base, basis, t_h, &c, (&t.0, t.1, t.2), branch.map_kind())?
-            .v
-            .2;
+        // oriented along the direction of travel (the secant from `prev`);
+        // the secant's where the exact one cannot be formed (a singular
+        // bordered matrix).
+        let psi = exact_tangent(base, basis, t_h, &c, (&t.0, t.1, t.2), branch.map_kind())
+            .map_or(t.2, |e| e.v.2);
         // A fold: ψ changed sign between `prev` and the new point.
         let fold = if psi_prev * psi < 0.0 {
             let set = Setting {
