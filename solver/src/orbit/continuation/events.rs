@@ -73,6 +73,9 @@ pub(super) fn locate(
         let lo = a.pe.min(pe_b);
         let hi = a.pe.max(pe_b);
         let pe = pe.clamp(lo, hi);
+        // An iterate clamped to an end of the bracket locates nothing
+        // inside it: its error is the bracket's width.
+        let clamped = pe == lo || pe == hi;
         let model = Model::new(Params { pe, ..base.clone() })?;
         let (x, t) = interp(pe);
         let mut map = FlowMap::new(&model, ars443())?;
@@ -81,8 +84,9 @@ pub(super) fn locate(
         let gv = g(&o);
         (p0, g0) = (p1, g1);
         (p1, g1) = (pe, gv);
-        last_step = (p1 - p0).abs();
-        let done = last_step < 1e-5;
+        let step = (p1 - p0).abs();
+        last_step = if clamped { hi - lo } else { step };
+        let done = step < 1e-5;
         best = Some((pe, o));
         if done {
             break;

@@ -64,8 +64,9 @@ pub struct Crossing {
     pub argument_rad: f64,
     /// Period there (s).
     pub period_s: f64,
-    /// The last secant step in Pe (`|ΔPe|` between the last two iterates):
-    /// the located Pe's error estimate in the discrete problem.
+    /// The last secant step in Pe (`|ΔPe|` between the last two iterates),
+    /// or the bracket's width where the last iterate was clamped to an end
+    /// of it: the located Pe's error estimate in the discrete problem.
     pub pe_error: f64,
 }
 
