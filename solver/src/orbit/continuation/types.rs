@@ -64,8 +64,10 @@ pub struct Crossing {
     pub argument_rad: f64,
     /// Period there (s).
     pub period_s: f64,
-    /// The last secant step in Pe (`|ΔPe|` between the last two iterates):
-    /// the located Pe's error estimate in the discrete problem.
+    /// The located Pe's error estimate in the discrete problem: the width
+    /// of the closed Illinois bracket on `|μ| − 1` (at most
+    /// `CROSSING_TOL_PE`, 2e-6), or the Pe step between the two branch
+    /// points where `|μ| − 1` has the same sign at both ends.
     pub pe_error: f64,
 }
 
