@@ -5,7 +5,7 @@
 use super::corrector::{correct, Jac};
 use super::events::{locate, unstable_counts};
 use super::fold::{locate_fold, real_multiplier_nearest_one, End, Setting};
-use super::tangent::exact_tangent;
+use super::tangent::{exact_tangent, unit};
 use super::types::{BranchPoint, ContinuationOptions, Crossing, Fold};
 use crate::error::Result;
 use crate::model::Model;
@@ -22,12 +22,6 @@ use crate::stability::Symmetry;
 /// step grows only while the last turn, scaled to the next step, stays
 /// below it (module docs of [`super`]).
 pub const MAX_TURN_RAD: f64 = 0.2;
-
-/// Scale `v` to unit Euclidean norm.
-pub(super) fn unit(v: &mut [f64]) {
-    let s = norm(v);
-    v.iter_mut().for_each(|a| *a /= s);
-}
 
 /// The start of a [`march`]: the previous point `(y, τ, Pe)` with `τ = T /
 /// T_ref`, the unit tangent there, the phase vector and the first step.

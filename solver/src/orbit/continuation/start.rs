@@ -2,7 +2,8 @@
 //! the first tangent, its imaginary part as the phase vector) and from two
 //! known orbits (their secant as the first tangent).
 
-use super::march::{march, unit, ArcStart};
+use super::march::{march, ArcStart};
+use super::tangent::unit;
 use super::types::{BranchRun, ContinuationOptions, Known};
 use crate::error::{Error, Result};
 use crate::model::Model;

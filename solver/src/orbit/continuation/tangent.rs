@@ -5,12 +5,11 @@
 //! an estimate of the point's error in Pe.
 
 use super::corrector::Corrected;
-use super::march::unit;
 use crate::error::Result;
 use crate::linalg::{Dense, Lu};
 use crate::model::Model;
 use crate::orbit::period_map::FlowMap;
-use crate::orbit::shooting::{evaluate, MapKind};
+use crate::orbit::shooting::{evaluate, norm, MapKind};
 use crate::orbit::symmetry::Basis;
 use crate::params::Params;
 use crate::scheme::tableau::ars443;
@@ -87,4 +86,10 @@ pub(super) fn exact_tangent(
         v: (v[..m].to_vec(), v[m], v[m + 1]),
         pe_newton: d[m + 1].abs(),
     })
+}
+
+/// Scale `v` to unit Euclidean norm.
+pub(super) fn unit(v: &mut [f64]) {
+    let s = norm(v);
+    v.iter_mut().for_each(|a| *a /= s);
 }
