@@ -23,8 +23,8 @@
 //! the class's Hopf point, the Pe range the branch covers and why its
 //! continuation stopped (its fold, where the branch turns back in Pe).
 
-use crate::curve_cmd::curve_options;
 use crate::figs::common::FigError;
+use crate::figs::curves::points::curve_options;
 use crate::figs::fig3::Config as Fig3Config;
 use solver::orbit::continuation::continue_branch_until;
 use solver::orbit::shooting::ShootingOptions;

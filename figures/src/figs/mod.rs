@@ -11,6 +11,7 @@ pub mod bifurcation;
 pub mod branch_rows;
 pub mod cache;
 pub mod common;
+pub mod curves;
 pub mod fig1;
 pub mod fig2;
 pub mod fig3;

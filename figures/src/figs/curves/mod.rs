@@ -1,0 +1,4 @@
+//! Bifurcation curves in (γ, Pe): the points of one curve on a γ grid
+//! ([`points`]).
+
+pub mod points;

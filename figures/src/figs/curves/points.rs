@@ -1,0 +1,352 @@
+//! The points of one bifurcation curve in (γ, Pe): at each γ of a
+//! logarithmic grid, the Hopf points of the homogeneous steady state
+//! (`solver::stability::critical_pe`, both symmetry classes), or the points
+//! of one orbit branch continued in Pe from its Hopf point
+//! (`solver::orbit::continuation::continue_branch`) where a multiplier
+//! leaves the unit circle (torus: a complex pair, period doubling: a real
+//! negative multiplier) or the branch turns in Pe (fold). Shared by
+//! `porodrop curve` and the `curves` target; one row a point (schema in
+//! `data/README.md`, `curves/curves.parquet`).
+
+use crate::figs::common::FigError;
+use rayon::prelude::*;
+use solver::orbit::continuation::{continue_branch, ContinuationOptions, Crossing};
+use solver::orbit::shooting::ShootingOptions;
+use solver::orbit::Branch;
+use solver::stability::{critical_pe, Symmetry};
+use solver::Params;
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+/// What a curve is made of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CurveKind {
+    /// Hopf points of the HSS.
+    Hopf,
+    /// A complex pair of multipliers crossing the unit circle.
+    Torus,
+    /// A real multiplier crossing -1.
+    PeriodDoubling,
+    /// The branch turning in Pe (a real multiplier at +1).
+    Fold,
+}
+
+impl CurveKind {
+    /// The name as in `--kind` and the `kind` column.
+    pub fn name(self) -> &'static str {
+        match self {
+            CurveKind::Hopf => "hopf",
+            CurveKind::Torus => "torus",
+            CurveKind::PeriodDoubling => "period_doubling",
+            CurveKind::Fold => "fold",
+        }
+    }
+}
+
+/// A validated `porodrop curve` request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveSpec {
+    /// What the curve is made of.
+    pub kind: CurveKind,
+    /// The orbit branch (`None`: the HSS, for Hopf points).
+    pub branch: Option<Branch>,
+    /// The γ grid, ascending (kg/s).
+    pub gammas: Vec<f64>,
+    /// Lowest Pe of a point kept.
+    pub pe_min: f64,
+    /// Highest Pe of a point kept and of the continuation.
+    pub pe_max: f64,
+    /// Chebyshev nodes.
+    pub n: usize,
+    /// Target step of the period map (s).
+    pub dt_s: f64,
+    /// Error estimates by (N + 16, dt / 2).
+    pub refine: bool,
+    /// Worker threads.
+    pub jobs: usize,
+    /// Output file.
+    pub out: PathBuf,
+}
+
+/// `K` points a decade from `lo` to `hi` (kg/s), both included, each
+/// rounded to 13 significant digits (so that whole decades of `lo` are
+/// exact: `1e-6 · 10²` is `1e-4`).
+pub fn gamma_grid(lo: f64, hi: f64, per_decade: usize) -> Vec<f64> {
+    let k = per_decade as f64;
+    let steps = ((hi / lo).log10() * k + 1e-9).floor() as usize;
+    let round = |g: f64| format!("{g:.12e}").parse::<f64>().unwrap_or(g);
+    let mut g: Vec<f64> = (0..=steps)
+        .map(|i| round(lo * 10f64.powf(i as f64 / k)))
+        .collect();
+    if g.last().is_some_and(|&l| l < hi * (1.0 - 1e-9)) {
+        g.push(hi);
+    }
+    g
+}
+
+/// One point of a curve (the Parquet columns, plus the class of the
+/// multiplier that decides it, for matching refined points).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveRow {
+    /// `hopf`, `torus`, `period_doubling` or `fold`.
+    pub kind: &'static str,
+    /// The orbit branch; for `hopf`, the branch born there.
+    pub orbit: &'static str,
+    /// Substrate friction γ (kg/s).
+    pub gamma_kg_s: f64,
+    /// Péclet number of the point.
+    pub pe: f64,
+    /// Period there (s; at a Hopf point `2π/ω`).
+    pub period_s: f64,
+    /// Modulus of the multiplier that decides the point (NaN for `hopf`).
+    pub multiplier_modulus: f64,
+    /// Its argument (rad; NaN for `hopf`).
+    pub multiplier_argument_rad: f64,
+    /// Error estimate of `pe` (module docs of `data/README.md`).
+    pub pe_error: f64,
+    /// Chebyshev nodes.
+    pub n: u32,
+    /// Target step of the period map (s).
+    pub dt_s: f64,
+    /// Symmetry class of the deciding multiplier (`hopf`: of the mode).
+    pub class: Symmetry,
+}
+
+/// Tolerance of the Hopf points' bracket in Pe.
+const HOPF_TOL: f64 = 1e-9;
+
+/// The continuation settings of a curve at step `dt_s` (s).
+pub fn curve_options(dt_s: f64) -> ContinuationOptions {
+    ContinuationOptions {
+        shooting: ShootingOptions {
+            dt_s,
+            ..ShootingOptions::default()
+        },
+        ds0: 0.02,
+        ds_max: 6.0,
+        ds_min: 1e-3,
+        max_points: 300,
+        growth: 1.5,
+    }
+}
+
+/// The kind of a located crossing from its multiplier: a real negative
+/// multiplier (argument exactly π) is a period doubling, a real positive one
+/// none of the three, a complex pair a torus.
+pub fn crossing_kind(c: &Crossing) -> Option<CurveKind> {
+    if c.argument_rad.abs() == PI {
+        Some(CurveKind::PeriodDoubling)
+    } else if c.argument_rad == 0.0 {
+        None
+    } else {
+        Some(CurveKind::Torus)
+    }
+}
+
+/// The points of `spec`'s curve at friction `gamma` with `n` nodes and step
+/// `dt_s`, or the reason there are none; with notes for stderr.
+pub fn points_at(
+    spec: &CurveSpec,
+    gamma: f64,
+    n: usize,
+    dt_s: f64,
+) -> (Vec<CurveRow>, Vec<String>) {
+    let p = Params {
+        gamma,
+        n,
+        ..Params::default()
+    };
+    let range = format!("[{}, {}]", spec.pe_min, spec.pe_max);
+    let in_range = |pe: f64| pe >= spec.pe_min && pe <= spec.pe_max;
+    let row = |class, orbit, pe, period_s, (m, a): (f64, f64), pe_error| CurveRow {
+        kind: spec.kind.name(),
+        orbit,
+        gamma_kg_s: gamma,
+        pe,
+        period_s,
+        multiplier_modulus: m,
+        multiplier_argument_rad: a,
+        pe_error,
+        n: n as u32,
+        dt_s,
+        class,
+    };
+    let (mut rows, mut notes) = (Vec::new(), Vec::new());
+    let Some(branch) = spec.branch else {
+        for b in [Branch::Symmetric, Branch::Antisymmetric] {
+            match critical_pe(&p, b.class(), 0.0, spec.pe_max, 0.5, HOPF_TOL) {
+                Ok(c) => match (c.pe_cr, c.onset_period_s) {
+                    (Some(pe), Some(t)) if in_range(pe) => rows.push(row(
+                        b.class(),
+                        b.name(),
+                        pe,
+                        t,
+                        (f64::NAN, f64::NAN),
+                        0.5 * HOPF_TOL,
+                    )),
+                    (Some(pe), _) => notes.push(format!(
+                        "γ = {gamma:e} kg/s, N {n}: no {} Hopf point for Pe in {range} (the first at Pe = {pe:.6})",
+                        b.name()
+                    )),
+                    _ => notes.push(format!(
+                        "γ = {gamma:e} kg/s, N {n}: no {} Hopf point for Pe in {range} (the class is stable up to Pe {})",
+                        b.name(),
+                        spec.pe_max
+                    )),
+                },
+                Err(e) => notes.push(format!(
+                    "γ = {gamma:e} kg/s, N {n}: no {} Hopf point for Pe in {range}: {e}",
+                    b.name()
+                )),
+            }
+        }
+        return (rows, notes);
+    };
+    let run = match continue_branch(&p, branch, 0.0, spec.pe_max, &curve_options(dt_s)) {
+        Ok(r) => r,
+        Err(e) => {
+            notes.push(format!(
+                "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range}: {e}",
+                spec.kind.name(),
+                branch.name()
+            ));
+            return (rows, notes);
+        }
+    };
+    if spec.kind != CurveKind::Fold {
+        for u in &run.unlocated {
+            notes.push(format!("γ = {gamma:e} kg/s, N {n}: {u}"));
+        }
+    }
+    if spec.kind == CurveKind::Fold {
+        for f in run.folds.iter().filter(|f| in_range(f.pe)) {
+            rows.push(row(
+                branch.class(),
+                branch.name(),
+                f.pe,
+                f.period_s,
+                (f.multiplier_modulus, f.multiplier_argument_rad),
+                f.pe_error,
+            ));
+        }
+    } else {
+        for c in run.crossings.iter().filter(|c| in_range(c.pe)) {
+            let k = crossing_kind(c);
+            if c.kind == "period_doubling" && k != Some(CurveKind::PeriodDoubling) {
+                notes.push(format!(
+                    "γ = {gamma:e} kg/s, N {n}: the crossing at Pe = {:.6} has a complex multiplier near -1 (argument {:.6} rad): a torus, not a period doubling",
+                    c.pe, c.argument_rad
+                ));
+            }
+            if k == Some(spec.kind) {
+                rows.push(row(
+                    c.class,
+                    branch.name(),
+                    c.pe,
+                    c.period_s,
+                    (c.modulus, c.argument_rad),
+                    c.pe_error,
+                ));
+            }
+        }
+    }
+    if rows.is_empty() {
+        let seen: Vec<String> = run
+            .crossings
+            .iter()
+            .map(|c| format!("{} at Pe {:.4}", c.kind, c.pe))
+            .chain(run.folds.iter().map(|f| format!("fold at Pe {:.4}", f.pe)))
+            .collect();
+        notes.push(format!(
+            "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range} (Hopf point Pe {:.4}; continuation stopped: {}; events: {})",
+            spec.kind.name(),
+            branch.name(),
+            run.pe_hopf,
+            run.stop,
+            if seen.is_empty() { "none".to_string() } else { seen.join(", ") }
+        ));
+    }
+    (rows, notes)
+}
+
+/// The refined error estimate: each coarse row's `pe_error` becomes
+/// `|pe(N, dt) - pe(N + 16, dt / 2)|` with the refined row of the same
+/// kind, branch and class nearest in Pe; a row without one keeps its own
+/// estimate, with a note.
+pub fn refine_rows(coarse: &mut [CurveRow], fine: &[CurveRow], notes: &mut Vec<String>) {
+    for r in coarse.iter_mut() {
+        let twin = fine
+            .iter()
+            .filter(|f| f.kind == r.kind && f.orbit == r.orbit && f.class == r.class)
+            .min_by(|a, b| (a.pe - r.pe).abs().total_cmp(&(b.pe - r.pe).abs()));
+        match twin {
+            Some(f) => r.pe_error = (r.pe - f.pe).abs(),
+            None => notes.push(format!(
+                "γ = {:e} kg/s: the {} point at Pe {:.6} has no counterpart at N {}, dt {}: its error estimate is the located root's",
+                r.gamma_kg_s,
+                r.kind,
+                r.pe,
+                r.n + 16,
+                0.5 * r.dt_s
+            )),
+        }
+    }
+}
+
+/// Every point of the curve, sorted by γ then Pe, and the notes, in grid
+/// order, over `spec.jobs` threads.
+pub fn curve_rows(spec: &CurveSpec) -> Result<(Vec<CurveRow>, Vec<String>), FigError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(spec.jobs)
+        .build()
+        .map_err(|e| FigError::Other(e.to_string()))?;
+    let per: Vec<(Vec<CurveRow>, Vec<String>)> = pool.install(|| {
+        spec.gammas
+            .par_iter()
+            .map(|&g| {
+                let (mut rows, mut notes) = points_at(spec, g, spec.n, spec.dt_s);
+                if spec.refine && !rows.is_empty() {
+                    let (fine, fine_notes) = points_at(spec, g, spec.n + 16, 0.5 * spec.dt_s);
+                    notes.extend(fine_notes);
+                    refine_rows(&mut rows, &fine, &mut notes);
+                }
+                (rows, notes)
+            })
+            .collect()
+    });
+    let mut rows = Vec::new();
+    let mut notes = Vec::new();
+    for (r, n) in per {
+        rows.extend(r);
+        notes.extend(n);
+    }
+    rows.sort_by(|a, b| {
+        a.gamma_kg_s
+            .total_cmp(&b.gamma_kg_s)
+            .then(a.pe.total_cmp(&b.pe))
+    });
+    Ok((rows, notes))
+}
+
+/// The rows as the `curves/curves.parquet` frame (data/README.md).
+pub fn curve_frame(rows: &[CurveRow]) -> Result<polars::prelude::DataFrame, FigError> {
+    use polars::prelude::{Column, DataFrame};
+    let f = |name: &str, g: &dyn Fn(&CurveRow) -> f64| {
+        Column::new(name.into(), rows.iter().map(g).collect::<Vec<f64>>())
+    };
+    let s = |name: &str, g: &dyn Fn(&CurveRow) -> &'static str| {
+        Column::new(name.into(), rows.iter().map(g).collect::<Vec<&str>>())
+    };
+    Ok(DataFrame::new_infer_height(vec![
+        s("kind", &|r| r.kind),
+        s("orbit", &|r| r.orbit),
+        f("gamma_kg_s", &|r| r.gamma_kg_s),
+        f("pe", &|r| r.pe),
+        f("period_s", &|r| r.period_s),
+        f("multiplier_modulus", &|r| r.multiplier_modulus),
+        f("multiplier_argument_rad", &|r| r.multiplier_argument_rad),
+        f("pe_error", &|r| r.pe_error),
+        Column::new("n".into(), rows.iter().map(|r| r.n).collect::<Vec<u32>>()),
+        f("dt_s", &|r| r.dt_s),
+    ])?)
+}
