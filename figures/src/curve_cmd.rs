@@ -10,9 +10,10 @@
 //! the reason.
 
 use crate::figs::common::FigError;
+pub use crate::figs::curves::chain::curve_rows;
 pub use crate::figs::curves::points::{
-    crossing_kind, curve_frame, curve_options, curve_rows, gamma_grid, points_at, refine_rows,
-    CurveKind, CurveRow, CurveSpec,
+    crossing_kind, curve_frame, curve_options, gamma_grid, points_at, refine_rows, CurveKind,
+    CurveRow, CurveSpec,
 };
 use solver::orbit::Branch;
 use solver::Params;
@@ -174,7 +175,7 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
 pub fn curve_cmd(a: CurveArgs) -> Result<(), FigError> {
     let spec = validate(&a)?;
     let t0 = Instant::now();
-    let (rows, notes) = curve_rows(&spec)?;
+    let (rows, notes) = curve_rows(&spec, usize::MAX)?;
     let wall = t0.elapsed().as_secs_f64();
     for n in &notes {
         eprintln!("porodrop curve: {n}");

@@ -9,8 +9,7 @@
 //! `data/README.md`, `curves/curves.parquet`).
 
 use crate::figs::common::FigError;
-use rayon::prelude::*;
-use solver::orbit::continuation::{continue_branch, ContinuationOptions, Crossing};
+use solver::orbit::continuation::{continue_branch, ContinuationOptions, Crossing, Seed};
 use solver::orbit::shooting::ShootingOptions;
 use solver::orbit::Branch;
 use solver::stability::{critical_pe, Symmetry};
@@ -110,6 +109,12 @@ pub struct CurveRow {
     pub dt_s: f64,
     /// Symmetry class of the deciding multiplier (`hopf`: of the mode).
     pub class: Symmetry,
+    /// For a fold: whether Pe is a local maximum along the branch there
+    /// (`Fold::maximum`); `None` for the other kinds.
+    pub maximum: Option<bool>,
+    /// The orbit and the branch's tangent there, from which the point is
+    /// tracked to the next γ (`None` for `hopf`).
+    pub seed: Option<Seed>,
 }
 
 /// Tolerance of the Hopf points' bracket in Pe.
@@ -158,7 +163,7 @@ pub fn points_at(
     };
     let range = format!("[{}, {}]", spec.pe_min, spec.pe_max);
     let in_range = |pe: f64| pe >= spec.pe_min && pe <= spec.pe_max;
-    let row = |class, orbit, pe, period_s, (m, a): (f64, f64), pe_error| CurveRow {
+    let row = |class, orbit, pe, period_s, (m, a): (f64, f64), pe_error, maximum, seed| CurveRow {
         kind: spec.kind.name(),
         orbit,
         gamma_kg_s: gamma,
@@ -170,6 +175,8 @@ pub fn points_at(
         n: n as u32,
         dt_s,
         class,
+        maximum,
+        seed,
     };
     let (mut rows, mut notes) = (Vec::new(), Vec::new());
     let Some(branch) = spec.branch else {
@@ -183,6 +190,8 @@ pub fn points_at(
                         t,
                         (f64::NAN, f64::NAN),
                         0.5 * HOPF_TOL,
+                        None,
+                        None,
                     )),
                     (Some(pe), _) => notes.push(format!(
                         "γ = {gamma:e} kg/s, N {n}: no {} Hopf point for Pe in {range} (the first at Pe = {pe:.6})",
@@ -227,6 +236,8 @@ pub fn points_at(
                 f.period_s,
                 (f.multiplier_modulus, f.multiplier_argument_rad),
                 f.pe_error,
+                Some(f.maximum),
+                f.seed.clone(),
             ));
         }
     } else {
@@ -246,6 +257,8 @@ pub fn points_at(
                     c.period_s,
                     (c.modulus, c.argument_rad),
                     c.pe_error,
+                    None,
+                    c.seed.clone(),
                 ));
             }
         }
@@ -271,13 +284,19 @@ pub fn points_at(
 
 /// The refined error estimate: each coarse row's `pe_error` becomes
 /// `|pe(N, dt) - pe(N + 16, dt / 2)|` with the refined row of the same
-/// kind, branch and class nearest in Pe; a row without one keeps its own
+/// γ, kind, branch, class (and fold orientation) nearest in Pe; a row without one keeps its own
 /// estimate, with a note.
 pub fn refine_rows(coarse: &mut [CurveRow], fine: &[CurveRow], notes: &mut Vec<String>) {
     for r in coarse.iter_mut() {
         let twin = fine
             .iter()
-            .filter(|f| f.kind == r.kind && f.orbit == r.orbit && f.class == r.class)
+            .filter(|f| {
+                f.gamma_kg_s == r.gamma_kg_s
+                    && f.kind == r.kind
+                    && f.orbit == r.orbit
+                    && f.class == r.class
+                    && f.maximum == r.maximum
+            })
             .min_by(|a, b| (a.pe - r.pe).abs().total_cmp(&(b.pe - r.pe).abs()));
         match twin {
             Some(f) => r.pe_error = (r.pe - f.pe).abs(),
@@ -291,41 +310,6 @@ pub fn refine_rows(coarse: &mut [CurveRow], fine: &[CurveRow], notes: &mut Vec<S
             )),
         }
     }
-}
-
-/// Every point of the curve, sorted by γ then Pe, and the notes, in grid
-/// order, over `spec.jobs` threads.
-pub fn curve_rows(spec: &CurveSpec) -> Result<(Vec<CurveRow>, Vec<String>), FigError> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(spec.jobs)
-        .build()
-        .map_err(|e| FigError::Other(e.to_string()))?;
-    let per: Vec<(Vec<CurveRow>, Vec<String>)> = pool.install(|| {
-        spec.gammas
-            .par_iter()
-            .map(|&g| {
-                let (mut rows, mut notes) = points_at(spec, g, spec.n, spec.dt_s);
-                if spec.refine && !rows.is_empty() {
-                    let (fine, fine_notes) = points_at(spec, g, spec.n + 16, 0.5 * spec.dt_s);
-                    notes.extend(fine_notes);
-                    refine_rows(&mut rows, &fine, &mut notes);
-                }
-                (rows, notes)
-            })
-            .collect()
-    });
-    let mut rows = Vec::new();
-    let mut notes = Vec::new();
-    for (r, n) in per {
-        rows.extend(r);
-        notes.extend(n);
-    }
-    rows.sort_by(|a, b| {
-        a.gamma_kg_s
-            .total_cmp(&b.gamma_kg_s)
-            .then(a.pe.total_cmp(&b.pe))
-    });
-    Ok((rows, notes))
 }
 
 /// The rows as the `curves/curves.parquet` frame (data/README.md).

@@ -2,7 +2,7 @@
 //! (counted per class, located by an Illinois bracket in Pe). Folds, where the
 //! branch turns back in Pe, are located in `fold`.
 
-use super::types::{BranchPoint, Crossing};
+use super::types::{BranchPoint, Crossing, Seed};
 use crate::error::Result;
 use crate::model::Model;
 use crate::orbit::floquet::Multiplier;
@@ -26,9 +26,17 @@ pub(super) fn unstable_counts(o: &Orbit) -> [usize; 2] {
     c
 }
 
-/// The leading non-trivial multiplier of `class`.
-fn lead(o: &Orbit, class: Symmetry) -> Option<&Multiplier> {
-    o.floquet.leading(class)
+/// The non-trivial multiplier of `class` that is `k`-th largest in modulus
+/// (0: the leading one).
+fn ranked(o: &Orbit, class: Symmetry, k: usize) -> Option<&Multiplier> {
+    let mut m: Vec<&Multiplier> = o
+        .floquet
+        .multipliers
+        .iter()
+        .filter(|m| m.trivial.is_none() && m.class == class)
+        .collect();
+    m.sort_by(|a, b| b.modulus.total_cmp(&a.modulus));
+    m.get(k).copied()
 }
 
 /// Bracket width in Pe to which a crossing is located ([`locate`]).
@@ -38,7 +46,10 @@ pub const CROSSING_TOL_PE: f64 = 2e-6;
 pub const CROSSING_MAX_EVALS: usize = 16;
 
 /// Locate a crossing of `|μ| = 1` in `class` between two branch points: the
-/// root of `g(Pe) = |μ_lead| − 1` by the guarded Illinois iteration
+/// root of `g(Pe) = |μ_(k)| − 1`, `μ_(k)` the class's multiplier ranked
+/// `k + 1` in modulus, `k` the number outside the unit circle at both ends
+/// (so the one whose crossing changes the count, not a leading one that
+/// is outside throughout), by the guarded Illinois iteration
 /// ([`Illinois`]) on the bracket the two points give, to a width of
 /// [`CROSSING_TOL_PE`] (at most [`CROSSING_MAX_EVALS`] shootings). Each
 /// evaluation is a shooting at fixed Pe from the linear interpolation of
@@ -47,7 +58,9 @@ pub const CROSSING_MAX_EVALS: usize = 16;
 /// directions, between the points), the crossing is reported at the end
 /// where `|g|` is smaller. The crossing's Pe, multiplier and period are
 /// those of the last shooting, which lies in the closed bracket, within
-/// [`CROSSING_TOL_PE`] of the root of the discrete `g`.
+/// [`CROSSING_TOL_PE`] of the root of the discrete `g`. Its seed carries
+/// that orbit and `tangent`, the branch's unit secant between the two points
+/// (the state's coordinates, `dτ/ds` with `τ = T / t_ref`, `dPe/ds`).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn locate(
     base: &Params,
@@ -58,8 +71,15 @@ pub(super) fn locate(
     pe_b: f64,
     class: Symmetry,
     opts: &ShootingOptions,
+    tangent: (&[f64], f64, f64),
+    t_ref: f64,
 ) -> Result<Crossing> {
-    let g = |o: &Orbit| lead(o, class).map_or(-1.0, |m| m.modulus - 1.0);
+    // The multiplier that crosses: the (k+1)-th largest in modulus of the
+    // class, `k` the count outside the unit circle at both ends (the
+    // leading one where none is outside at either).
+    let ci = (class == Symmetry::Antisymmetric) as usize;
+    let k = unstable_counts(&a.orbit)[ci].min(unstable_counts(b)[ci]);
+    let g = |o: &Orbit| ranked(o, class, k).map_or(-1.0, |m| m.modulus - 1.0);
     let (ga, gb) = (g(&a.orbit), g(b));
     let interp = |pe: f64| {
         let w = if pe_b != a.pe {
@@ -116,7 +136,7 @@ pub(super) fn locate(
         });
     }
     let (pe, o) = best.unwrap();
-    let mu = lead(&o, class).cloned();
+    let mu = ranked(&o, class, k).cloned();
     let (modulus, arg) = mu.map_or((f64::NAN, f64::NAN), |m| (m.modulus, m.argument_rad));
     let kind = if arg.abs() < 0.05 {
         "fold_or_pitchfork"
@@ -133,5 +153,15 @@ pub(super) fn locate(
         argument_rad: arg,
         period_s: o.period_s,
         pe_error,
+        seed: Some(Seed {
+            pe,
+            x0: o.x0.clone(),
+            period_s: o.period_s,
+            tangent: (
+                tangent.0.to_vec(),
+                tangent.1 * t_ref / o.period_s,
+                tangent.2,
+            ),
+        }),
     })
 }

@@ -9,7 +9,7 @@
 
 use super::corrector::{correct, Jac};
 use super::tangent::exact_tangent;
-use super::types::Fold;
+use super::types::{Fold, Seed};
 use crate::error::Result;
 use crate::model::Model;
 use crate::orbit::shooting::{norm, steps_for, ShootingOptions};
@@ -105,7 +105,7 @@ fn root(base: &Params, set: &Setting, a: &End, b: &End, steps: usize) -> Result<
     let tol = FOLD_S_TOL * sb;
     let mut it = Illinois::new(0.0, a.psi, sb, b.psi).guarded(tol);
     let (mut pe_a, mut pe_b) = (a.pe, b.pe);
-    let mut best: Option<(f64, f64, f64, Orbit)> = None;
+    let mut best: Option<(f64, f64, f64, Orbit, (Vec<f64>, f64, f64))> = None;
     let mut last_s = f64::NAN;
     let mut evaluations = 0;
     while it.b - it.a > tol && evaluations < MAX_EVALS {
@@ -145,7 +145,7 @@ fn root(base: &Params, set: &Setting, a: &End, b: &End, steps: usize) -> Result<
                 ..base.clone()
             })?;
             let o = Orbit::from_shot(&model, set.basis, set.branch, c.shot, "ars443")?;
-            best = Some((psi.abs(), c.pe, t.pe_newton, o));
+            best = Some((psi.abs(), c.pe, t.pe_newton, o, t.v));
         }
         let step = (s - last_s).abs();
         last_s = s;
@@ -153,7 +153,7 @@ fn root(base: &Params, set: &Setting, a: &End, b: &End, steps: usize) -> Result<
             break;
         }
     }
-    let Some((_, pe, pe_newton, orbit)) = best else {
+    let Some((_, pe, pe_newton, orbit, v)) = best else {
         return Err(crate::error::Error::Invalid(
             "fold: the bracket is already below its tolerance".into(),
         ));
@@ -168,5 +168,12 @@ fn root(base: &Params, set: &Setting, a: &End, b: &End, steps: usize) -> Result<
         multiplier_modulus: modulus,
         multiplier_argument_rad: arg,
         evaluations,
+        maximum: a.psi > 0.0,
+        seed: Some(Seed {
+            pe,
+            x0: orbit.x0.clone(),
+            period_s: orbit.period_s,
+            tangent: (v.0, v.1 * set.t_h / orbit.period_s, v.2),
+        }),
     })
 }

@@ -42,6 +42,34 @@ pub(super) struct ArcStart<'a> {
     pub(super) n_phase: Vec<f64>,
     /// The first arclength step.
     pub(super) ds: f64,
+    /// `prev` as a branch point with its chord Jacobian, where it is an
+    /// orbit (not the Hopf point): the first point of the march, so that a
+    /// crossing between it and the next point is seen.
+    pub(super) first: Option<(BranchPoint, Jac)>,
+}
+
+/// What a [`march`] watches for and when it stops.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Watch {
+    /// Locate crossings of the unit circle by multipliers of these classes
+    /// `[symmetric, antisymmetric]`.
+    pub(super) classes: [bool; 2],
+    /// Stop after the first fold.
+    pub(super) stop_at_fold: bool,
+    /// Stop after the first located crossing.
+    pub(super) stop_at_crossing: bool,
+}
+
+impl Watch {
+    /// A whole branch: crossings of both classes, stopping at the first fold
+    /// only if asked.
+    pub(super) fn branch(stop_at_fold: bool) -> Self {
+        Watch {
+            classes: [true, true],
+            stop_at_fold,
+            stop_at_crossing: false,
+        }
+    }
 }
 
 /// The march's points, crossings, folds, why it stopped, and the crossings
@@ -63,7 +91,7 @@ pub(super) fn march(
     pe_min: f64,
     pe_max: f64,
     opts: &ContinuationOptions,
-    stop_at_fold: bool,
+    watch: Watch,
 ) -> Result<Marched> {
     let ArcStart {
         basis,
@@ -73,18 +101,24 @@ pub(super) fn march(
         mut tangent,
         mut n_phase,
         mut ds,
+        first,
     } = start;
     let mut points: Vec<BranchPoint> = Vec::new();
+    // The last point's Jacobian, reused by the next corrector (chord).
+    let mut last_jac: Option<Jac> = None;
+    if let Some((p, j)) = first {
+        points.push(p);
+        last_jac = Some(j);
+    }
+    let first_points = points.len();
     let mut crossings = Vec::new();
     let mut folds = Vec::new();
     let mut unlocated = Vec::new();
     // The test function at `prev` and the arclength position of `prev`.
     let mut psi_prev = psi0;
     let mut s_now = 0.0;
-    // The last point's Jacobian, reused by the next corrector (chord).
-    let mut last_jac: Option<Jac> = None;
     let mut stop = format!("{} points", opts.max_points);
-    while points.len() < opts.max_points {
+    while points.len() - first_points < opts.max_points {
         let z: (Vec<f64>, f64, f64) = (
             prev.0
                 .iter()
@@ -195,6 +229,8 @@ pub(super) fn march(
                     multiplier_modulus: modulus,
                     multiplier_argument_rad: arg,
                     evaluations: 0,
+                    maximum: psi < 0.0,
+                    seed: None,
                 }
             })
         });
@@ -204,10 +240,11 @@ pub(super) fn march(
         };
         unit(&mut f);
         n_phase = f;
+        let located_before = crossings.len();
         if let Some(last) = points.last() {
             let (a, b) = (unstable_counts(&last.orbit), unstable_counts(&orbit));
             for cls in 0..2 {
-                if a[cls] != b[cls] {
+                if watch.classes[cls] && a[cls] != b[cls] {
                     let class = if cls == 0 {
                         Symmetry::Symmetric
                     } else {
@@ -222,6 +259,8 @@ pub(super) fn march(
                         c.pe,
                         class,
                         &opts.shooting,
+                        (&tangent.0, tangent.1, tangent.2),
+                        t_h,
                     );
                     match at {
                         Ok(x) => crossings.push(x),
@@ -266,10 +305,14 @@ pub(super) fn march(
         if let Some(f) = fold {
             let pe = f.pe;
             folds.push(f);
-            if stop_at_fold {
+            if watch.stop_at_fold {
                 stop = format!("fold at Pe = {pe:.5}");
                 break;
             }
+        }
+        if watch.stop_at_crossing && crossings.len() > located_before {
+            stop = format!("crossing at Pe = {:.5}", crossings[located_before].pe);
+            break;
         }
         if c.pe > pe_max || c.pe < pe_min {
             stop = format!("Pe = {:.4} left [{pe_min}, {pe_max}]", c.pe);

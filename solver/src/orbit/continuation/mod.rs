@@ -44,11 +44,17 @@
 //! points but whose crossing cannot be located (its shooting at fixed Pe
 //! fails) is named in [`BranchRun::unlocated`], and the branch goes on.
 //!
+//! [`track_event`] follows one located event (a fold or a crossing, with
+//! its [`Seed`]) to a neighbouring value of another parameter (γ): from a
+//! branch point just behind the seed, the same march, watching only that
+//! event and stopping at it.
+//!
 //! Parts: `start` (the two starts, from the Hopf point and from two known
 //! orbits), `march` (the predictor–corrector loop and its step control),
 //! `corrector` (the chord corrector on the bordered system), `tangent` (the
 //! exact tangent), `fold` (the fold as the root of `ψ`), `events`
-//! (multipliers leaving the unit circle) and `types` (settings and results).
+//! (multipliers leaving the unit circle), `track` (an event followed to a
+//! neighbouring γ) and `types` (settings and results).
 
 mod corrector;
 mod events;
@@ -56,8 +62,11 @@ mod fold;
 mod march;
 mod start;
 mod tangent;
+mod track;
 mod types;
 
+pub use events::CROSSING_TOL_PE;
 pub use fold::{real_multiplier_nearest_one, FOLD_S_TOL};
 pub use start::{continue_branch, continue_branch_until, continue_from, hopf_mode};
-pub use types::{BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known};
+pub use track::{track_event, TrackOptions, Tracked};
+pub use types::{BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known, Seed};

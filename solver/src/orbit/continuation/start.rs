@@ -2,7 +2,7 @@
 //! the first tangent, its imaginary part as the phase vector) and from two
 //! known orbits (their secant as the first tangent).
 
-use super::march::{march, ArcStart};
+use super::march::{march, ArcStart, Watch};
 use super::tangent::unit;
 use super::types::{BranchRun, ContinuationOptions, Known};
 use crate::error::{Error, Result};
@@ -108,9 +108,17 @@ pub fn continue_branch_until(
         tangent: (t_y, 0.0, 0.0),
         n_phase,
         ds: opts.ds0,
+        first: None,
     };
-    let (points, crossings, folds, stop, unlocated) =
-        march(base, branch, start, pe_min, pe_max, opts, stop_at_fold)?;
+    let (points, crossings, folds, stop, unlocated) = march(
+        base,
+        branch,
+        start,
+        pe_min,
+        pe_max,
+        opts,
+        Watch::branch(stop_at_fold),
+    )?;
     Ok(BranchRun {
         branch,
         pe_hopf: pe_h,
@@ -183,9 +191,17 @@ pub fn continue_from(
         tangent: t,
         n_phase,
         ds: (0.25 * dist).min(opts.ds_max),
+        first: None,
     };
-    let (points, crossings, folds, stop, unlocated) =
-        march(base, branch, start, pe_min, pe_max, opts, stop_at_fold)?;
+    let (points, crossings, folds, stop, unlocated) = march(
+        base,
+        branch,
+        start,
+        pe_min,
+        pe_max,
+        opts,
+        Watch::branch(stop_at_fold),
+    )?;
     Ok(BranchRun {
         branch,
         pe_hopf: f64::NAN,

@@ -69,6 +69,28 @@ pub struct Crossing {
     /// `CROSSING_TOL_PE`, 2e-6), or the Pe step between the two branch
     /// points where `|μ| − 1` has the same sign at both ends.
     pub pe_error: f64,
+    /// The orbit at the located point and the branch's tangent there, from
+    /// which the crossing is tracked to a neighbouring parameter
+    /// ([`super::track_event`]).
+    #[serde(skip)]
+    pub seed: Option<Seed>,
+}
+
+/// A located event of a branch (a crossing or a fold) as the start of its
+/// tracking to a neighbouring parameter ([`super::track_event`]): the orbit
+/// there and the branch's unit tangent there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Seed {
+    /// Péclet number.
+    pub pe: f64,
+    /// State on the orbit `[u (µm); c]`.
+    pub x0: Vec<f64>,
+    /// Period (s).
+    pub period_s: f64,
+    /// The branch's unit tangent in the continuation's metric: the state's
+    /// coordinates in the reflection basis, `dT/ds` in units of `period_s`,
+    /// and `dPe/ds`; oriented along the direction of travel.
+    pub tangent: (Vec<f64>, f64, f64),
 }
 
 /// A computed branch.
@@ -125,4 +147,13 @@ pub struct Fold {
     pub multiplier_argument_rad: f64,
     /// Corrections spent locating it.
     pub evaluations: usize,
+    /// Whether Pe is a local maximum along the branch there (`ψ` changes
+    /// from positive to negative in the direction of travel); folds of a
+    /// snaking branch alternate between maxima and minima.
+    pub maximum: bool,
+    /// The orbit at the fold and the branch's exact tangent there, from
+    /// which the fold is tracked to a neighbouring parameter
+    /// ([`super::track_event`]); `None` where the root could not be located.
+    #[serde(skip)]
+    pub seed: Option<Seed>,
 }

@@ -1,0 +1,320 @@
+//! A curve of orbit events traced in γ: the events of a whole branch at
+//! the first γ of the grid that has any ([`points_at`]), each then tracked
+//! to the next γ by `solver::orbit::continuation::track_event` (from the
+//! event's orbit, a short march along the branch watching only that
+//! event), with the Pe shift predicted by a secant in ln γ through the
+//! piece's last two points.
+//!
+//! A piece ends where tracking fails (no such event within the march, an
+//! event of another kind, or a fold of the other orientation: the march met
+//! a neighbouring turn of a snaking branch). At such a γ the whole branch
+//! is continued once more, and its events that no surviving piece already
+//! holds start new pieces; so an event lost by tracking is found again,
+//! and a curve that truly ends (the event leaves the branch between two
+//! γ: a codimension-two point) ends there with a note. Events that appear
+//! between two values of γ while every piece tracks (a new pair of folds)
+//! are found only at the next whole branch: `whole_every` sets a whole
+//! branch at least every that many γ, a check of the tracked points as well
+//! (a tracked point and the whole branch's agree to their error estimates).
+
+use super::points::{
+    crossing_kind, curve_options, points_at, refine_rows, CurveKind, CurveRow, CurveSpec,
+};
+use crate::figs::common::FigError;
+use rayon::prelude::*;
+use solver::orbit::continuation::{track_event, TrackOptions, Tracked, CROSSING_TOL_PE};
+use solver::Params;
+
+/// Arclength `h` behind the predicted point the tracking march starts at
+/// (the continuation's metric: state coordinates, `T / T_ref`, Pe).
+const TRACK_H: f64 = 0.1;
+
+/// Steps of a tracking march past its start.
+const TRACK_POINTS: usize = 12;
+
+/// Half-width of the tracking march's Pe window around the predicted Pe.
+const TRACK_PE_WINDOW: f64 = 1.0;
+
+/// A piece of a curve: its points, in γ order.
+struct Piece {
+    rows: Vec<CurveRow>,
+}
+
+impl Piece {
+    /// The Pe shift to `gamma` predicted by the secant in ln γ through the
+    /// last two points (0 with one point).
+    fn predicted_shift(&self, gamma: f64) -> f64 {
+        match self.rows.as_slice() {
+            [.., a, b] if a.gamma_kg_s > 0.0 => {
+                let (la, lb) = (a.gamma_kg_s.ln(), b.gamma_kg_s.ln());
+                (b.pe - a.pe) * (gamma.ln() - lb) / (lb - la)
+            }
+            _ => 0.0,
+        }
+    }
+}
+
+/// Whether two rows are the same event (kind, class, fold orientation, and
+/// Pe within their error estimates plus 1e-6).
+fn same_event(a: &CurveRow, b: &CurveRow) -> bool {
+    a.kind == b.kind
+        && a.class == b.class
+        && a.maximum == b.maximum
+        && (a.pe - b.pe).abs() <= a.pe_error + b.pe_error + 1e-6
+}
+
+/// Track `row` (a point at another γ) to `gamma`: the located point, or why
+/// not.
+fn track(
+    spec: &CurveSpec,
+    piece: &Piece,
+    gamma: f64,
+    n: usize,
+    dt_s: f64,
+) -> Result<CurveRow, String> {
+    let last = piece.rows.last().ok_or("empty piece")?;
+    let branch = spec.branch.ok_or("a Hopf curve is not tracked")?;
+    let seed = last.seed.as_ref().ok_or("the point has no seed")?;
+    let base = Params {
+        gamma,
+        n,
+        ..Params::default()
+    };
+    let what = if spec.kind == CurveKind::Fold {
+        Tracked::Fold
+    } else {
+        Tracked::Crossing(last.class)
+    };
+    let opts = TrackOptions {
+        continuation: solver::orbit::continuation::ContinuationOptions {
+            max_points: TRACK_POINTS,
+            ..curve_options(dt_s)
+        },
+        h: TRACK_H,
+        pe_window: TRACK_PE_WINDOW,
+    };
+    let run = track_event(
+        &base,
+        branch,
+        seed,
+        piece.predicted_shift(gamma),
+        what,
+        &opts,
+    )
+    .map_err(|e| e.to_string())?;
+    let row = |pe, period_s, mm: (f64, f64), pe_error, maximum, seed| CurveRow {
+        gamma_kg_s: gamma,
+        pe,
+        period_s,
+        multiplier_modulus: mm.0,
+        multiplier_argument_rad: mm.1,
+        pe_error,
+        n: n as u32,
+        dt_s,
+        maximum,
+        seed,
+        ..last.clone()
+    };
+    if spec.kind == CurveKind::Fold {
+        let f = &run.folds[0];
+        if Some(f.maximum) != last.maximum {
+            return Err(format!(
+                "the first fold met (Pe {:.6}) turns the other way: a neighbouring turn of the branch",
+                f.pe
+            ));
+        }
+        Ok(row(
+            f.pe,
+            f.period_s,
+            (f.multiplier_modulus, f.multiplier_argument_rad),
+            f.pe_error,
+            Some(f.maximum),
+            f.seed.clone(),
+        ))
+    } else {
+        let c = &run.crossings[0];
+        if c.pe_error > CROSSING_TOL_PE {
+            return Err(format!(
+                "the crossing met near Pe {:.6} is not bracketed by |μ| − 1 (its place known to {:.2e} only)",
+                c.pe, c.pe_error
+            ));
+        }
+        if crossing_kind(c) != Some(spec.kind) {
+            return Err(format!(
+                "the first crossing met (Pe {:.6}, argument {:.4} rad) is not a {}",
+                c.pe,
+                c.argument_rad,
+                spec.kind.name()
+            ));
+        }
+        Ok(row(
+            c.pe,
+            c.period_s,
+            (c.modulus, c.argument_rad),
+            c.pe_error,
+            None,
+            c.seed.clone(),
+        ))
+    }
+}
+
+/// Every point of `spec`'s orbit curve over its γ grid (γ > 0, ascending)
+/// at `n` nodes and step `dt_s`, traced by tracking (module docs), with a
+/// whole branch at least every `whole_every` γ; and the notes.
+pub fn chain_rows(
+    spec: &CurveSpec,
+    gammas: &[f64],
+    n: usize,
+    dt_s: f64,
+    whole_every: usize,
+) -> (Vec<CurveRow>, Vec<String>) {
+    let in_range = |pe: f64| pe >= spec.pe_min && pe <= spec.pe_max;
+    let mut done: Vec<Piece> = Vec::new();
+    let mut active: Vec<Piece> = Vec::new();
+    let mut notes = Vec::new();
+    let mut since_whole = usize::MAX;
+    for &g in gammas {
+        let mut survivors: Vec<Piece> = Vec::new();
+        let mut lost = false;
+        for mut p in std::mem::take(&mut active) {
+            match track(spec, &p, g, n, dt_s) {
+                Ok(r) if in_range(r.pe) => {
+                    if survivors
+                        .iter()
+                        .any(|q| q.rows.last().is_some_and(|l| same_event(l, &r)))
+                    {
+                        notes.push(format!(
+                            "γ = {g:e} kg/s, N {n}: two pieces of the {} curve met at Pe {:.6}; one ends",
+                            spec.kind.name(),
+                            r.pe
+                        ));
+                        done.push(p);
+                        lost = true;
+                    } else {
+                        p.rows.push(r);
+                        survivors.push(p);
+                    }
+                }
+                Ok(r) => {
+                    notes.push(format!(
+                        "γ = {g:e} kg/s, N {n}: the {} point tracked from Pe {:.6} left the range at Pe {:.6}",
+                        spec.kind.name(),
+                        p.rows.last().map_or(f64::NAN, |l| l.pe),
+                        r.pe
+                    ));
+                    done.push(p);
+                    lost = true;
+                }
+                Err(e) => {
+                    notes.push(format!(
+                        "γ = {g:e} kg/s, N {n}: the {} point at Pe {:.6} (γ = {:e}) not tracked: {e}",
+                        spec.kind.name(),
+                        p.rows.last().map_or(f64::NAN, |l| l.pe),
+                        p.rows.last().map_or(f64::NAN, |l| l.gamma_kg_s),
+                    ));
+                    done.push(p);
+                    lost = true;
+                }
+            }
+        }
+        let whole = survivors.is_empty() || lost || since_whole + 1 >= whole_every;
+        if whole {
+            since_whole = 0;
+            let (rows, more) = points_at(spec, g, n, dt_s);
+            notes.extend(more);
+            for r in rows {
+                let held = survivors
+                    .iter()
+                    .find(|q| q.rows.last().is_some_and(|l| same_event(l, &r)));
+                match held {
+                    Some(q) => {
+                        let t = q.rows.last().map_or(f64::NAN, |l| l.pe);
+                        notes.push(format!(
+                            "γ = {g:e} kg/s, N {n}: {} at Pe {:.8} tracked, {:.8} on the whole branch",
+                            spec.kind.name(),
+                            t,
+                            r.pe
+                        ));
+                    }
+                    None => survivors.push(Piece { rows: vec![r] }),
+                }
+            }
+        } else {
+            since_whole += 1;
+        }
+        active = survivors;
+    }
+    done.extend(active);
+    let mut rows: Vec<CurveRow> = done.into_iter().flat_map(|p| p.rows).collect();
+    rows.sort_by(|a, b| {
+        a.gamma_kg_s
+            .total_cmp(&b.gamma_kg_s)
+            .then(a.pe.total_cmp(&b.pe))
+    });
+    (rows, notes)
+}
+
+/// Every point of the curve, sorted by γ then Pe, and the notes. Hopf
+/// points: each γ on its own, over `spec.jobs` threads. Orbit events: γ = 0
+/// from its whole branch, the positive γ traced by [`chain_rows`] (with
+/// `--refine` the refined chain beside the coarse one), a whole branch at
+/// least every `whole_every` γ.
+pub fn curve_rows(
+    spec: &CurveSpec,
+    whole_every: usize,
+) -> Result<(Vec<CurveRow>, Vec<String>), FigError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(spec.jobs)
+        .build()
+        .map_err(|e| FigError::Other(e.to_string()))?;
+    let (mut rows, mut notes) = (Vec::new(), Vec::new());
+    let at = |n: usize, dt: f64| -> (Vec<CurveRow>, Vec<String>) {
+        if spec.branch.is_none() {
+            let per: Vec<(Vec<CurveRow>, Vec<String>)> = spec
+                .gammas
+                .par_iter()
+                .map(|&g| points_at(spec, g, n, dt))
+                .collect();
+            let (mut r, mut m) = (Vec::new(), Vec::new());
+            for (a, b) in per {
+                r.extend(a);
+                m.extend(b);
+            }
+            return (r, m);
+        }
+        let positive: Vec<f64> = spec.gammas.iter().copied().filter(|&g| g > 0.0).collect();
+        let ((mut r, mut m), (r0, m0)) = rayon::join(
+            || chain_rows(spec, &positive, n, dt, whole_every),
+            || {
+                if spec.gammas.contains(&0.0) {
+                    points_at(spec, 0.0, n, dt)
+                } else {
+                    (Vec::new(), Vec::new())
+                }
+            },
+        );
+        r.extend(r0);
+        m.extend(m0);
+        (r, m)
+    };
+    pool.install(|| {
+        if spec.refine {
+            let ((c, cn), (f, fnotes)) = rayon::join(
+                || at(spec.n, spec.dt_s),
+                || at(spec.n + 16, 0.5 * spec.dt_s),
+            );
+            rows = c;
+            notes = cn;
+            notes.extend(fnotes);
+            refine_rows(&mut rows, &f, &mut notes);
+        } else {
+            (rows, notes) = at(spec.n, spec.dt_s);
+        }
+    });
+    rows.sort_by(|a, b| {
+        a.gamma_kg_s
+            .total_cmp(&b.gamma_kg_s)
+            .then(a.pe.total_cmp(&b.pe))
+    });
+    Ok((rows, notes))
+}

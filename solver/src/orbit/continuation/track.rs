@@ -1,0 +1,216 @@
+//! An event of a branch (a fold, or a crossing of the unit circle by a
+//! class's multipliers) tracked from one friction γ to a neighbouring one:
+//! the curve of the event in (γ, Pe) one point at a time, without
+//! continuing the whole branch from its Hopf point at every γ.
+//!
+//! From the event's [`Seed`] at the previous γ (the orbit there and the
+//! branch's unit tangent `t`), the point `z₀ = (y, 1, Pe + ΔPe)` (`ΔPe`
+//! the caller's prediction of the event's shift, e.g. a secant in ln γ) is
+//! corrected at the new γ onto the branch with the pseudo-arclength
+//! condition `tᵀ(z − z₀) = −h`: a branch point `A` behind the event by about
+//! `h` in the arclength. From `A` the branch is marched forward along `t`
+//! by the shared predictor–corrector ([`super::march`]), first step `h`,
+//! watching only what is tracked (the fold's test function `ψ = t_Pe`, or
+//! the unstable count of the class), and stops at the first such event,
+//! which is located as on a whole branch (the root of `ψ`, or the Illinois
+//! bracket on `|μ| − 1`). So a tracked event is located by the same test
+//! function and to the same tolerance as on a whole branch; what tracking
+//! saves is the branch from the Hopf point to the event.
+//!
+//! An event that is not met within `max_points` steps, or within `pe_window`
+//! of `z₀`'s Pe, is an error: the event has moved by more than the march
+//! covers, or has ended between the two values of γ (a codimension-two
+//! point: two folds meeting in a cusp, a crossing meeting a fold). The
+//! caller decides, by a whole branch at that γ.
+
+use super::corrector::correct;
+use super::march::{march, ArcStart, Watch};
+use super::tangent::{exact_tangent, unit};
+use super::types::{BranchPoint, BranchRun, ContinuationOptions, Seed};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::orbit::period_map::FlowMap;
+use crate::orbit::shooting::{hss_origin, norm, state_at};
+use crate::orbit::symmetry::Basis;
+use crate::orbit::{Branch, Orbit};
+use crate::params::Params;
+use crate::scheme::tableau::ars443;
+use crate::stability::Symmetry;
+
+/// What is tracked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tracked {
+    /// A fold (the root of `ψ = t_Pe`).
+    Fold,
+    /// A crossing of the unit circle by a multiplier of the class.
+    Crossing(Symmetry),
+}
+
+/// How far a tracking marches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackOptions {
+    /// Continuation settings of the march (shooting, step limits, growth);
+    /// `max_points` bounds its steps past `A`.
+    pub continuation: ContinuationOptions,
+    /// Arclength `h` of `A` behind the predicted point, and the first step.
+    pub h: f64,
+    /// The march stops where Pe leaves `[Pe₀ − w, Pe₀ + w]` (`Pe₀` the
+    /// predicted Pe).
+    pub pe_window: f64,
+}
+
+/// Track the event `what` of `branch` from `seed` (located at another γ,
+/// same `N`) to `base`'s γ (its `pe` is ignored), with the predicted Pe
+/// shift `pe_shift` (module docs). The run's `crossings` or `folds` hold
+/// the event (with its own seed for the next γ); `pe_hopf` is NaN.
+pub fn track_event(
+    base: &Params,
+    branch: Branch,
+    seed: &Seed,
+    pe_shift: f64,
+    what: Tracked,
+    opts: &TrackOptions,
+) -> Result<BranchRun> {
+    let pe0 = seed.pe + pe_shift;
+    let model = Model::new(Params {
+        pe: pe0,
+        ..base.clone()
+    })?;
+    let basis = Basis::new(&model);
+    if seed.x0.len() != 2 * basis.n || seed.tangent.0.len() != basis.w_dim() {
+        return Err(Error::Invalid(format!(
+            "track_event: the seed has {} states and a {}-dimensional tangent; N {} needs {} and {}",
+            seed.x0.len(),
+            seed.tangent.0.len(),
+            basis.n,
+            2 * basis.n,
+            basis.w_dim()
+        )));
+    }
+    let xc = hss_origin(basis.n, base.c0);
+    let d: Vec<f64> = seed.x0.iter().zip(&xc).map(|(p, q)| p - q).collect();
+    let y0 = basis.w_coords(&d);
+    let t_ref = seed.period_s;
+    let mut t = seed.tangent.clone();
+    let len = (norm(&t.0).powi(2) + t.1 * t.1 + t.2 * t.2).sqrt();
+    if !(len.is_finite() && len > 0.0) {
+        return Err(Error::Invalid(
+            "track_event: the seed's tangent is zero".into(),
+        ));
+    }
+    t.0.iter_mut().for_each(|v| *v /= len);
+    t.1 /= len;
+    t.2 /= len;
+    let n_phase = phase_vector(&model, &basis, &xc, &y0)?;
+    let kind = branch.map_kind();
+    let copts = &opts.continuation;
+    let z: (Vec<f64>, f64, f64) = (
+        y0.iter().zip(&t.0).map(|(a, b)| a - opts.h * b).collect(),
+        1.0 - opts.h * t.1,
+        pe0 - opts.h * t.2,
+    );
+    let a = correct(
+        base,
+        &basis,
+        t_ref,
+        (&y0, 1.0, pe0),
+        (&t.0, t.1, t.2),
+        &n_phase,
+        -opts.h,
+        z,
+        &copts.shooting,
+        kind,
+        None,
+        None,
+    )
+    .map_err(|e| {
+        Error::Invalid(format!(
+            "track_event: no branch point near Pe {pe0:.6} at gamma = {}: {e}",
+            base.gamma
+        ))
+    })?;
+    let psi0 =
+        exact_tangent(base, &basis, t_ref, &a, (&t.0, t.1, t.2), kind).map_or(t.2, |e| e.v.2);
+    let model_a = Model::new(Params {
+        pe: a.pe,
+        ..base.clone()
+    })?;
+    let n_a = phase_vector(&model_a, &basis, &xc, &a.y)?;
+    let (ya, tau_a, pe_a, jac) = (a.y.clone(), a.tau, a.pe, a.jac);
+    let orbit = Orbit::from_shot(&model_a, &basis, branch, a.shot, "ars443")?;
+    let start = ArcStart {
+        basis: &basis,
+        psi0,
+        t_ref,
+        prev: (ya, tau_a, pe_a),
+        tangent: t,
+        n_phase: n_a,
+        ds: opts.h,
+        first: Some((
+            BranchPoint {
+                s: 0.0,
+                pe: pe_a,
+                orbit,
+            },
+            jac,
+        )),
+    };
+    let watch = match what {
+        Tracked::Fold => Watch {
+            classes: [false, false],
+            stop_at_fold: true,
+            stop_at_crossing: false,
+        },
+        Tracked::Crossing(c) => Watch {
+            classes: [c == Symmetry::Symmetric, c == Symmetry::Antisymmetric],
+            stop_at_fold: false,
+            stop_at_crossing: true,
+        },
+    };
+    let (points, crossings, folds, stop, unlocated) = march(
+        base,
+        branch,
+        start,
+        pe0 - opts.pe_window,
+        pe0 + opts.pe_window,
+        copts,
+        watch,
+    )?;
+    let found = match what {
+        Tracked::Fold => !folds.is_empty(),
+        Tracked::Crossing(_) => !crossings.is_empty(),
+    };
+    if !found {
+        return Err(Error::Invalid(format!(
+            "track_event: no {what:?} of the {} branch within {} steps of Pe {pe0:.6} at gamma = {} (stopped: {stop}{})",
+            branch.name(),
+            points.len().saturating_sub(1),
+            base.gamma,
+            if unlocated.is_empty() {
+                String::new()
+            } else {
+                format!("; {}", unlocated.join("; "))
+            }
+        )));
+    }
+    Ok(BranchRun {
+        branch,
+        pe_hopf: f64::NAN,
+        hopf_period_s: f64::NAN,
+        points,
+        crossings,
+        folds,
+        stop,
+        unlocated,
+    })
+}
+
+/// The unit vector field at the state of coordinates `y` (the phase vector
+/// of a correction there).
+fn phase_vector(model: &Model, basis: &Basis, xc: &[f64], y: &[f64]) -> Result<Vec<f64>> {
+    let mut map = FlowMap::new(model, ars443())?;
+    let x = state_at(basis, xc, y);
+    let mut f = basis.w_coords(&map.rhs(&x)?);
+    unit(&mut f);
+    Ok(f)
+}
