@@ -10,9 +10,11 @@
 //!   claims table; tested on its own.
 //! - [`verdict`], [`coverage`], [`obstacles`], [`environment`]: the
 //!   article's sections around the results, all counted or read from data.
-//! - [`fig3`], [`bench`], [`attractors`]: the figure-specific text (the
-//!   phase diagram's definitions and robustness, the work-precision study,
-//!   Fig. 3 as attractors from the standalone `attractors` target).
+//! - [`fig3`], [`bench`], [`attractors`], [`curves`]: the figure-specific
+//!   text (the phase diagram's definitions and robustness, the
+//!   work-precision study, Fig. 3 as attractors from the standalone
+//!   `attractors` target, Fig. 3's boundaries against the bifurcation
+//!   curves of the `curves` target).
 //! - here: the order of the sections and the figure gallery (whose text is
 //!   data: the `[[figure]]` entries of `paper/claims.toml`).
 
@@ -20,6 +22,7 @@ pub mod attractors;
 pub mod bench;
 pub mod claims;
 pub mod coverage;
+pub mod curves;
 pub mod engine;
 pub mod environment;
 pub mod fig3;
@@ -66,6 +69,7 @@ pub fn render(claims: &Claims, root: &Path) -> Result<String, FigError> {
     engine::claims_section(&mut out, claims, &judged);
     figures_section(&mut out, claims, root)?;
     attractors::section(&mut out, root)?;
+    curves::section(&mut out, root)?;
     bench::section(&mut out, root)?;
     environment::section(&mut out, root)?;
     environment::rerun(&mut out);

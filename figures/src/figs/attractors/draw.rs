@@ -2,12 +2,14 @@
 //! filled with its Fig. 3 class colour, the attractor verdict as a marker
 //! (circle symmetric, triangle antisymmetric, both, cross neither, "?" not
 //! found; none for HSS) and the cells switching inside the analysis window
-//! framed in black.
+//! framed in black. [`map_panel`] draws the same map with an overlay over
+//! the cells and more legend below, from [`MapCell`]s (of the rows, or read
+//! back from `attractors.parquet` by [`read_map_cells`]).
 
 use super::table::Row;
 use super::verdict::Verdict;
 use crate::figs::common::FigError;
-use crate::figs::fig3::draw::class_color;
+use crate::figs::fig3::draw::{class_color, column_of, Overlay};
 use crate::figs::fig3::Class;
 use crate::plot::{save_png_svg, Drawing, PlotError, Style, FONT};
 use plotters::coord::Shift;
@@ -17,8 +19,89 @@ use std::path::Path;
 /// Figure size (px).
 pub const SIZE: (u32, u32) = (1500, 1000);
 
+/// The figure's title.
+const TITLE: &str = "Fig. 3 as attractors: stable periodic orbits over the mode of motion";
+
+/// What the map shows of one cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapCell {
+    /// Substrate friction γ (kg/s).
+    pub gamma_kg_s: f64,
+    /// Péclet number.
+    pub pe: f64,
+    /// Fig. 3's class (the fill).
+    pub class: Class,
+    /// The attractor verdict (the marker).
+    pub verdict: Verdict,
+    /// Switching inside the analysis window (the frame).
+    pub switching: bool,
+}
+
+impl From<&Row> for MapCell {
+    fn from(r: &Row) -> Self {
+        MapCell {
+            gamma_kg_s: r.cell.gamma_kg_s,
+            pe: r.cell.pe,
+            class: r.cell.class,
+            verdict: r.verdict,
+            switching: r.window.as_ref().is_some_and(|w| w.switching),
+        }
+    }
+}
+
+/// The map's cells of `rows`.
+pub fn map_cells(rows: &[Row]) -> Vec<MapCell> {
+    rows.iter().map(MapCell::from).collect()
+}
+
+/// The map's cells of a frame of `attractors.parquet` (columns
+/// `gamma_kg_s`, `pe`, `fig3_class`, `verdict`, `window_switching`; a null
+/// `window_switching` is a cell not simulated, not switching); an error
+/// naming a missing column, a null or an unknown label.
+pub fn frame_map_cells(df: &polars::prelude::DataFrame) -> Result<Vec<MapCell>, FigError> {
+    let bad = |what: String| FigError::Other(format!("{}.parquet: {what}", super::ID));
+    let gamma = df.column("gamma_kg_s")?.f64()?;
+    let pe = df.column("pe")?.f64()?;
+    let class = df.column("fig3_class")?.str()?;
+    let verdict = df.column("verdict")?.str()?;
+    let switching = df.column("window_switching")?.bool()?;
+    (0..df.height())
+        .map(|i| {
+            let g = gamma
+                .get(i)
+                .ok_or_else(|| bad(format!("null gamma_kg_s in row {i}")))?;
+            let p = pe
+                .get(i)
+                .ok_or_else(|| bad(format!("null pe in row {i}")))?;
+            let c = class.get(i);
+            let v = verdict.get(i);
+            Ok(MapCell {
+                gamma_kg_s: g,
+                pe: p,
+                class: c
+                    .and_then(Class::from_label)
+                    .ok_or_else(|| bad(format!("fig3_class {c:?} in row {i}")))?,
+                verdict: v
+                    .and_then(|v| Verdict::ALL.into_iter().find(|x| x.label() == v))
+                    .ok_or_else(|| bad(format!("verdict {v:?} in row {i}")))?,
+                switching: switching.get(i).unwrap_or(false),
+            })
+        })
+        .collect()
+}
+
+/// The map's cells of the file `path` (`attractors.parquet`).
+pub fn read_map_cells(path: &Path) -> Result<Vec<MapCell>, FigError> {
+    let (df, _) = crate::io::read_parquet(path)?;
+    frame_map_cells(&df)
+}
+
+/// Draws below the map's legend, given the strip and the first free row
+/// (px from the strip's top).
+pub type LegendTail<'a, DB> = dyn Fn(&DrawingArea<DB, Shift>, i32) -> Result<(), PlotError> + 'a;
+
 struct Grid<'a> {
-    rows: &'a [Row],
+    rows: &'a [MapCell],
     gammas: Vec<f64>,
     pes: Vec<f64>,
 }
@@ -88,14 +171,32 @@ fn marker<DB: DrawingBackend>(
     Ok(())
 }
 
-impl Drawing for Grid<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+impl<'a> Grid<'a> {
+    /// The columns and Pe levels of `rows`; an error without cells.
+    fn new(rows: &'a [MapCell]) -> Result<Self, FigError> {
+        let mut gammas: Vec<f64> = rows.iter().map(|r| r.gamma_kg_s).collect();
+        gammas.sort_by(|a, b| a.total_cmp(b));
+        gammas.dedup();
+        let mut pes: Vec<f64> = rows.iter().map(|r| r.pe).collect();
+        pes.sort_by(|a, b| a.total_cmp(b));
+        pes.dedup();
+        if gammas.is_empty() || pes.is_empty() {
+            return Err(FigError::Plot(format!("{}: no cells to draw", super::ID)));
+        }
+        Ok(Grid { rows, gammas, pes })
+    }
+}
+
+impl Grid<'_> {
+    fn draw_with<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        title: &str,
+        overlay: &Overlay<'_, DB>,
+        tail: &LegendTail<'_, DB>,
+    ) -> Result<(), PlotError> {
         let st = Style::for_area(root);
-        let body = crate::plot::split_title(
-            root,
-            Some("Fig. 3 as attractors: stable periodic orbits over the mode of motion"),
-            &st,
-        )?;
+        let body = crate::plot::split_title(root, Some(title), &st)?;
         let (w, _) = body.dim_in_pixel();
         let (main, bar) = body.split_horizontally(w - st.px(300.0).min(w / 3));
         let ncol = self.gammas.len();
@@ -134,17 +235,14 @@ impl Drawing for Grid<'_> {
             .x_labels(ncol)
             .y_labels(10)
             .draw()?;
-        let rect = |r: &Row| {
-            let c = col(r.cell.gamma_kg_s);
-            [
-                (c - 0.5, r.cell.pe - 0.5 * step),
-                (c + 0.5, r.cell.pe + 0.5 * step),
-            ]
+        let rect = |r: &MapCell| {
+            let c = col(r.gamma_kg_s);
+            [(c - 0.5, r.pe - 0.5 * step), (c + 0.5, r.pe + 0.5 * step)]
         };
         chart.draw_series(
             self.rows
                 .iter()
-                .map(|r| Rectangle::new(rect(r), class_color(r.cell.class).filled())),
+                .map(|r| Rectangle::new(rect(r), class_color(r.class).filled())),
         )?;
         chart.draw_series(
             self.rows
@@ -153,27 +251,17 @@ impl Drawing for Grid<'_> {
         )?;
         let rad = st.px(8.0) as i32;
         for r in self.rows {
-            marker(
-                &mut chart,
-                r.verdict,
-                (col(r.cell.gamma_kg_s), r.cell.pe),
-                rad,
-                &st,
-            )?;
+            marker(&mut chart, r.verdict, (col(r.gamma_kg_s), r.pe), rad, &st)?;
         }
-        chart.draw_series(
-            self.rows
-                .iter()
-                .filter(|r| r.window.as_ref().is_some_and(|w| w.switching))
-                .map(|r| {
-                    let [a, b] = rect(r);
-                    let e = 0.06;
-                    Rectangle::new(
-                        [(a.0 + e, a.1 + e * step), (b.0 - e, b.1 - e * step)],
-                        BLACK.stroke_width(st.px(4.0)),
-                    )
-                }),
-        )?;
+        chart.draw_series(self.rows.iter().filter(|r| r.switching).map(|r| {
+            let [a, b] = rect(r);
+            let e = 0.06;
+            Rectangle::new(
+                [(a.0 + e, a.1 + e * step), (b.0 - e, b.1 - e * step)],
+                BLACK.stroke_width(st.px(4.0)),
+            )
+        }))?;
+        overlay(&mut chart, &|g| column_of(&self.gammas, g))?;
         // Legend.
         let fs = (FONT, st.legend()).into_font().color(&BLACK);
         let x0 = st.px(16.0) as i32;
@@ -182,7 +270,7 @@ impl Drawing for Grid<'_> {
         bar.draw_text("Fig. 3 class (fill)", &fs, (x0, y))?;
         y += st.px(32.0) as i32;
         for c in Class::ALL {
-            if c == Class::BlewUp && !self.rows.iter().any(|r| r.cell.class == c) {
+            if c == Class::BlewUp && !self.rows.iter().any(|r| r.class == c) {
                 continue;
             }
             bar.draw(&Rectangle::new(
@@ -249,22 +337,71 @@ impl Drawing for Grid<'_> {
             bar.draw_text(label, &fs, (x0 + sq + 10, y + 2))?;
             y += sq + st.px(14.0) as i32;
         }
-        Ok(())
+        tail(&bar, y)
     }
+}
+
+impl Drawing for Grid<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        self.draw_with(root, TITLE, &|_, _| Ok(()), &|_, _| Ok(()))
+    }
+}
+
+/// The map of `cells` on `root` under `title`, as the attractors figure
+/// draws it, with `overlay` drawn over the cells and markers and `tail`
+/// below the legend.
+pub fn map_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    cells: &[MapCell],
+    title: &str,
+    overlay: &Overlay<'_, DB>,
+    tail: &LegendTail<'_, DB>,
+) -> Result<(), PlotError> {
+    let g = Grid::new(cells).map_err(|e| PlotError::Data(e.to_string()))?;
+    g.draw_with(root, title, overlay, tail)
 }
 
 /// Draw `rows` to `<stem>.png` and `<stem>.svg`.
 pub fn plot(rows: &[Row], stem: &Path) -> Result<(), FigError> {
-    let mut gammas: Vec<f64> = rows.iter().map(|r| r.cell.gamma_kg_s).collect();
-    gammas.sort_by(|a, b| a.total_cmp(b));
-    gammas.dedup();
-    let mut pes: Vec<f64> = rows.iter().map(|r| r.cell.pe).collect();
-    pes.sort_by(|a, b| a.total_cmp(b));
-    pes.dedup();
-    if gammas.is_empty() || pes.is_empty() {
-        return Err(FigError::Plot(format!("{}: no cells to draw", super::ID)));
-    }
-    let g = Grid { rows, gammas, pes };
+    let cells = map_cells(rows);
+    let g = Grid::new(&cells)?;
     save_png_svg(stem, SIZE, &g).map_err(|e| FigError::Plot(e.to_string()))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use polars::prelude::{Column, DataFrame};
+
+    fn frame(verdict: &str) -> DataFrame {
+        DataFrame::new_infer_height(vec![
+            Column::new("gamma_kg_s".into(), vec![1e-5, 1e-5]),
+            Column::new("pe".into(), vec![4.0, 6.0]),
+            Column::new("fig3_class".into(), vec!["HSS", "regular"]),
+            Column::new("verdict".into(), vec!["hss", verdict]),
+            Column::new("window_switching".into(), vec![None, Some(true)]),
+        ])
+        .unwrap()
+    }
+
+    #[test]
+    fn map_cells_are_read_from_the_frame() {
+        let c = frame_map_cells(&frame("antisymmetric")).unwrap();
+        assert_eq!(c.len(), 2);
+        assert_eq!(
+            (c[0].class, c[0].verdict, c[0].switching),
+            (Class::Hss, Verdict::Hss, false)
+        );
+        assert_eq!(
+            (c[1].class, c[1].verdict, c[1].switching),
+            (Class::Regular, Verdict::Antisymmetric, true)
+        );
+    }
+
+    #[test]
+    fn an_unknown_verdict_is_an_error_naming_it() {
+        let e = frame_map_cells(&frame("chaotic")).unwrap_err().to_string();
+        assert!(e.contains("chaotic"), "{e}");
+    }
 }

@@ -4,7 +4,9 @@
 //! columns labelled with their values (the grid mixes half-decades with
 //! 5e-5, 5e-4 and γ = 0, which no log axis can place); the line is placed
 //! between columns by interpolating `log10 γ`. Columns below the paper's
-//! range are marked "beyond paper".
+//! range are marked "beyond paper". [`class_panel`] draws the class panel
+//! with an overlay over the cells (the bifurcation curves) and another
+//! legend.
 
 use super::{CellResult, Class, PeCr};
 use crate::figs::common::FigError;
@@ -44,36 +46,80 @@ fn gamma_label(g: f64) -> String {
 
 /// Draws the strip right of a panel (legend or colour bar), given the
 /// plot area's top and bottom margins (px).
-type RightStrip<'a, DB> = dyn Fn(&DrawingArea<DB, Shift>, u32, u32) -> Result<(), PlotError> + 'a;
+pub type RightStrip<'a, DB> =
+    dyn Fn(&DrawingArea<DB, Shift>, u32, u32) -> Result<(), PlotError> + 'a;
+
+/// A class panel's chart: x the γ column (one unit a column), y Pe.
+pub type PanelChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws over a panel's cells, given the column position of a γ (kg/s;
+/// [`column_of`] over the panel's columns).
+pub type Overlay<'a, DB> =
+    dyn Fn(&mut PanelChart<'_, DB>, &dyn Fn(f64) -> Option<f64>) -> Result<(), PlotError> + 'a;
+
+/// Column position of friction `g` (kg/s) among the ascending column values
+/// `gammas`: the index of a column within 1e-9 relative (γ = 0 only
+/// exactly), else interpolated in `log10 γ` between two positive
+/// neighbouring columns; `None` outside them.
+pub fn column_of(gammas: &[f64], g: f64) -> Option<f64> {
+    if let Some(i) = gammas
+        .iter()
+        .position(|x| (x - g).abs() <= 1e-9 * g.abs().max(1e-300))
+    {
+        return Some(i as f64);
+    }
+    if g <= 0.0 {
+        return None;
+    }
+    for i in 1..gammas.len() {
+        let (a, b) = (gammas[i - 1], gammas[i]);
+        if a > 0.0 && g > a && g < b {
+            let f = (g.log10() - a.log10()) / (b.log10() - a.log10());
+            return Some(i as f64 - 1.0 + f);
+        }
+    }
+    None
+}
 
 struct Fig3<'a> {
     rows: &'a [CellResult],
     line: &'a [PeCr],
     gammas: Vec<(f64, bool)>,
+    columns: Vec<f64>,
     pes: Vec<f64>,
+}
+
+impl<'a> Fig3<'a> {
+    /// The columns (γ ascending, with their beyond-paper flag) and Pe
+    /// levels of `rows`; an error without cells.
+    fn new(rows: &'a [CellResult], line: &'a [PeCr]) -> Result<Self, FigError> {
+        let mut gammas: Vec<(f64, bool)> = rows
+            .iter()
+            .map(|r| (r.gamma_kg_s, r.beyond_paper))
+            .collect();
+        gammas.sort_by(|a, b| a.0.total_cmp(&b.0));
+        gammas.dedup_by(|a, b| a.0 == b.0);
+        let mut pes: Vec<f64> = rows.iter().map(|r| r.pe).collect();
+        pes.sort_by(|a, b| a.total_cmp(b));
+        pes.dedup();
+        if gammas.is_empty() || pes.is_empty() {
+            return Err(FigError::Plot("fig3: no cells to draw".into()));
+        }
+        let columns = gammas.iter().map(|(g, _)| *g).collect();
+        Ok(Fig3 {
+            rows,
+            line,
+            gammas,
+            columns,
+            pes,
+        })
+    }
 }
 
 impl Fig3<'_> {
     /// Column position of γ (None if outside the drawable columns).
     fn col_of(&self, g: f64) -> Option<f64> {
-        if let Some(i) = self
-            .gammas
-            .iter()
-            .position(|(x, _)| (x - g).abs() <= 1e-9 * g.abs().max(1e-300))
-        {
-            return Some(i as f64);
-        }
-        if g <= 0.0 {
-            return None;
-        }
-        for i in 1..self.gammas.len() {
-            let (a, b) = (self.gammas[i - 1].0, self.gammas[i].0);
-            if a > 0.0 && g > a && g < b {
-                let f = (g.log10() - a.log10()) / (b.log10() - a.log10());
-                return Some(i as f64 - 1.0 + f);
-            }
-        }
-        None
+        column_of(&self.columns, g)
     }
 
     fn line_points(&self) -> Vec<(f64, f64)> {
@@ -94,6 +140,7 @@ impl Fig3<'_> {
         title: &str,
         color: &dyn Fn(&CellResult) -> RGBColor,
         right: &RightStrip<'_, DB>,
+        overlay: &Overlay<'_, DB>,
     ) -> Result<(), PlotError> {
         let area = crate::plot::split_title(area, Some(title), st)?;
         let (w, _) = area.dim_in_pixel();
@@ -165,6 +212,7 @@ impl Fig3<'_> {
             pts,
             BLACK.stroke_width(st.px(5.0)),
         )))?;
+        overlay(&mut chart, &|g| self.col_of(g))?;
         right(&bar, margin + st.px(22.0), margin + xlab)?;
         Ok(())
     }
@@ -284,6 +332,7 @@ impl Drawing for Fig3<'_> {
             "Mode of motion (left of the vertical line: γ < 1e-7, beyond the paper)",
             &|r| class_color(r.class),
             &class_legend,
+            &|_, _| Ok(()),
         )?;
         let vmax = self
             .rows
@@ -342,31 +391,33 @@ impl Drawing for Fig3<'_> {
             "Mean speed <|U(0, t)|>, t ≥ 5000 s (grey: HSS, not simulated)",
             &speed_color,
             &colorbar,
+            &|_, _| Ok(()),
         )?;
         Ok(())
     }
 }
 
+/// Fig. 3's class panel on `area`: the cells of `rows` in their class
+/// colours as Fig. 3 draws them (γ as equally spaced columns with their
+/// labels, Pe up, the beyond-paper separator, the line `Pe_cr(γ)` of
+/// `line`; none for an empty `line`), then `overlay` over the cells, then `right` in the
+/// strip right of the chart (legend).
+pub fn class_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    rows: &[CellResult],
+    line: &[PeCr],
+    title: &str,
+    overlay: &Overlay<'_, DB>,
+    right: &RightStrip<'_, DB>,
+) -> Result<(), PlotError> {
+    let fig = Fig3::new(rows, line).map_err(|e| PlotError::Data(e.to_string()))?;
+    let st = Style::for_area(area);
+    fig.panel(area, &st, title, &|r| class_color(r.class), right, overlay)
+}
+
 /// Draw `rows` and the stability `line` to `<stem>.png` and `<stem>.svg`.
 pub fn plot(rows: &[CellResult], line: &[PeCr], stem: &Path) -> Result<(), FigError> {
-    let mut gammas: Vec<(f64, bool)> = rows
-        .iter()
-        .map(|r| (r.gamma_kg_s, r.beyond_paper))
-        .collect();
-    gammas.sort_by(|a, b| a.0.total_cmp(&b.0));
-    gammas.dedup_by(|a, b| a.0 == b.0);
-    let mut pes: Vec<f64> = rows.iter().map(|r| r.pe).collect();
-    pes.sort_by(|a, b| a.total_cmp(b));
-    pes.dedup();
-    if gammas.is_empty() || pes.is_empty() {
-        return Err(FigError::Plot("fig3: no cells to draw".into()));
-    }
-    let fig = Fig3 {
-        rows,
-        line,
-        gammas,
-        pes,
-    };
+    let fig = Fig3::new(rows, line)?;
     save_png_svg(stem, SIZE, &fig).map_err(|e| FigError::Plot(e.to_string()))?;
     Ok(())
 }

@@ -1,0 +1,163 @@
+//! The "Fig. 3's boundaries and the bifurcation curves" part of the
+//! report, read from `curves/curves.parquet` (the `curves` target) and
+//! Fig. 3's cells `fig3/phase_diagram.parquet`, paired by
+//! [`crate::figs::curves::boundaries`]. Without the curves the section is
+//! one line saying how to build them, and nothing fails.
+
+use crate::figs::common::FigError;
+use crate::figs::curves::boundaries::{markdown, pair};
+use crate::figs::curves::read::read_curves;
+use crate::figs::fig3::frame_rows;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The section's heading.
+pub const HEADING: &str = "### Fig. 3's boundaries and the bifurcation curves — target `curves`";
+
+/// The curves file under the data root.
+pub const CURVES: &str = "curves/curves.parquet";
+
+/// Fig. 3's cells under the data root.
+pub const CELLS: &str = "fig3/phase_diagram.parquet";
+
+/// The attractor map under the data root.
+pub const ATTRACTORS: &str = "attractors/attractors.parquet";
+
+/// The section (always written: a one-line note without `curves.parquet`
+/// or without Fig. 3's cells); a file that exists and cannot be read is an
+/// error naming it.
+pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
+    let _ = writeln!(out, "{HEADING}\n");
+    let curves_path = root.join(CURVES);
+    if !curves_path.exists() {
+        let _ = writeln!(out, "Not built: run `cargo xtask curves`.\n");
+        return Ok(());
+    }
+    let cells_path = root.join(CELLS);
+    if !cells_path.exists() {
+        let _ = writeln!(
+            out,
+            "Fig. 3's cells are not built: run `cargo xtask fig3`, then `cargo xtask curves`.\n"
+        );
+        return Ok(());
+    }
+    let named = |p: &Path| {
+        let p = p.display().to_string();
+        move |e: FigError| FigError::Other(format!("{p}: {e}"))
+    };
+    let curves = read_curves(&curves_path).map_err(named(&curves_path))?;
+    let cells = crate::io::read_parquet(&cells_path)
+        .map_err(FigError::from)
+        .and_then(|(df, _)| frame_rows(&df))
+        .map_err(named(&cells_path))?;
+    let _ = writeln!(out, "![curves over Fig. 3](figures/curves_over_fig3.png)\n");
+    if root.join(ATTRACTORS).exists() {
+        let _ = writeln!(
+            out,
+            "![curves over the attractor map](figures/curves_over_attractors.png)\n"
+        );
+    }
+    let _ = writeln!(
+        out,
+        "The curves (`data/{CURVES}`, {} points) drawn over Fig. 3's classes{}; \
+         colour and marker tell the kind, an open marker the symmetric orbit, a \
+         filled one the antisymmetric orbit.\n",
+        curves.len(),
+        if root.join(ATTRACTORS).exists() {
+            " and over the attractor map"
+        } else {
+            " (over the attractor map as well once `cargo xtask attractors` has run)"
+        }
+    );
+    out.push_str(&markdown(&pair(&cells, &curves)));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figs::curves::points::{curve_frame, CurveRow};
+    use crate::figs::fig3::{rows_frame, CellResult, Class};
+    use solver::stability::Symmetry;
+
+    fn cell(pe: f64, class: Class) -> CellResult {
+        CellResult {
+            gamma_kg_s: 1e-5,
+            pe,
+            beyond_paper: false,
+            class,
+            k_modes: None,
+            mean_speed_um_s: None,
+            amplitude_um: None,
+            dominant_period_s: None,
+            transient_cut_s: None,
+            hss_growth_rate_1_s: 0.0,
+            n: 48,
+            dt_s: 0.05,
+            cache_key: None,
+        }
+    }
+
+    #[test]
+    fn without_curves_the_section_is_a_note() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut out = String::new();
+        section(&mut out, dir.path()).unwrap();
+        assert!(out.starts_with(HEADING), "{out}");
+        assert!(out.contains("cargo xtask curves"), "{out}");
+        assert!(!out.contains("| γ (kg/s)"), "{out}");
+    }
+
+    #[test]
+    fn with_curves_and_cells_the_section_has_the_table_and_figures() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path();
+        let cells = vec![cell(5.5, Class::Hss), cell(6.0, Class::NonMoving)];
+        crate::io::write_parquet_atomic(&root.join(CELLS), &mut rows_frame(&cells).unwrap(), &[])
+            .unwrap();
+        let hopf = CurveRow {
+            kind: "hopf",
+            orbit: "symmetric",
+            gamma_kg_s: 1e-5,
+            pe: 5.705,
+            period_s: 27.0,
+            multiplier_modulus: f64::NAN,
+            multiplier_argument_rad: f64::NAN,
+            pe_error: 5e-10,
+            n: 32,
+            dt_s: 0.05,
+            class: Symmetry::Symmetric,
+        };
+        crate::io::write_parquet_atomic(
+            &root.join(CURVES),
+            &mut curve_frame(&[hopf]).unwrap(),
+            &[],
+        )
+        .unwrap();
+        let mut out = String::new();
+        section(&mut out, root).unwrap();
+        assert!(out.contains("figures/curves_over_fig3.png"), "{out}");
+        assert!(!out.contains("figures/curves_over_attractors.png"), "{out}");
+        assert!(
+            out.contains("Edges: 1 (1 explained, 0 unexplained)"),
+            "{out}"
+        );
+        assert!(
+            out.contains("| 1e-5 | 5.5 → 6 | HSS → non-moving | hopf (symmetric)"),
+            "{out}"
+        );
+    }
+
+    #[test]
+    fn a_broken_curves_file_is_an_error_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path();
+        std::fs::create_dir_all(root.join("curves")).unwrap();
+        std::fs::create_dir_all(root.join("fig3")).unwrap();
+        std::fs::write(root.join(CURVES), b"not parquet").unwrap();
+        std::fs::write(root.join(CELLS), b"not parquet").unwrap();
+        let mut out = String::new();
+        let e = section(&mut out, root).unwrap_err().to_string();
+        assert!(e.contains("curves.parquet"), "{e}");
+    }
+}
