@@ -25,6 +25,13 @@ use plotters::prelude::*;
 use solver::stability::Symmetry;
 use std::path::Path;
 
+/// File stem (under the figures directory) of the curves over Fig. 3.
+pub const FIG3_STEM: &str = "curves_over_fig3";
+
+/// File stem (under the figures directory) of the curves over the attractor
+/// map.
+pub const ATTRACTORS_STEM: &str = "curves_over_attractors";
+
 /// Size of the curves over Fig. 3 (px).
 pub const SIZE_FIG3: (u32, u32) = (1500, 950);
 
@@ -538,6 +545,68 @@ mod tests {
         let p = pieces(&rows);
         let kinds: Vec<CurveKind> = p.iter().map(|x| x.kind).collect();
         assert_eq!(kinds, vec![CurveKind::Hopf, CurveKind::Fold]);
+    }
+
+    #[test]
+    fn both_figures_are_drawn_from_small_inputs() {
+        use crate::figs::attractors::verdict::Verdict;
+        let mut cells = Vec::new();
+        let mut map = Vec::new();
+        for (g, beyond) in [(0.0, true), (1e-9, true), (1e-7, false), (1e-5, false)] {
+            for (pe, class) in [
+                (4.0, Class::Hss),
+                (5.0, Class::Regular),
+                (6.0, Class::Irregular),
+            ] {
+                let c = crate::figs::fig3::CellResult {
+                    gamma_kg_s: g,
+                    pe,
+                    beyond_paper: beyond,
+                    class,
+                    k_modes: None,
+                    mean_speed_um_s: None,
+                    amplitude_um: None,
+                    dominant_period_s: None,
+                    transient_cut_s: None,
+                    hss_growth_rate_1_s: 0.0,
+                    n: 48,
+                    dt_s: 0.05,
+                    cache_key: None,
+                };
+                let verdict = if class == Class::Hss {
+                    Verdict::Hss
+                } else {
+                    Verdict::Antisymmetric
+                };
+                map.push(MapCell {
+                    gamma_kg_s: g,
+                    pe,
+                    class,
+                    verdict,
+                    switching: pe == 6.0,
+                });
+                cells.push(c);
+            }
+        }
+        let curves = vec![
+            pt(CurveKind::Hopf, "antisymmetric", 0.0, 4.6),
+            pt(CurveKind::Hopf, "antisymmetric", 1e-8, 4.6),
+            pt(CurveKind::Hopf, "antisymmetric", 1e-5, 4.8),
+            pt(CurveKind::Torus, "symmetric", 1e-7, 5.4),
+            pt(CurveKind::Torus, "symmetric", 1e-5, 5.6),
+            // Beyond the columns: left out of the drawing.
+            pt(CurveKind::Fold, "symmetric", 1e-3, 5.0),
+        ];
+        let dir = tempfile::tempdir().unwrap();
+        plot_over_fig3(&curves, &cells, &dir.path().join(FIG3_STEM)).unwrap();
+        plot_over_attractors(&curves, &map, &dir.path().join(ATTRACTORS_STEM)).unwrap();
+        for stem in [FIG3_STEM, ATTRACTORS_STEM] {
+            for ext in ["png", "svg"] {
+                let p = dir.path().join(format!("{stem}.{ext}"));
+                let len = std::fs::metadata(&p).map_or(0, |m| m.len());
+                assert!(len > 1000, "{}: {len} bytes", p.display());
+            }
+        }
     }
 
     #[test]

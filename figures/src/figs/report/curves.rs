@@ -6,6 +6,7 @@
 
 use crate::figs::common::FigError;
 use crate::figs::curves::boundaries::{markdown, pair};
+use crate::figs::curves::draw::{ATTRACTORS_STEM, FIG3_STEM};
 use crate::figs::curves::read::read_curves;
 use crate::figs::fig3::frame_rows;
 use std::fmt::Write as _;
@@ -50,11 +51,11 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
         .map_err(FigError::from)
         .and_then(|(df, _)| frame_rows(&df))
         .map_err(named(&cells_path))?;
-    let _ = writeln!(out, "![curves over Fig. 3](figures/curves_over_fig3.png)\n");
+    let _ = writeln!(out, "![curves over Fig. 3](figures/{FIG3_STEM}.png)\n");
     if root.join(ATTRACTORS).exists() {
         let _ = writeln!(
             out,
-            "![curves over the attractor map](figures/curves_over_attractors.png)\n"
+            "![curves over the attractor map](figures/{ATTRACTORS_STEM}.png)\n"
         );
     }
     let _ = writeln!(
