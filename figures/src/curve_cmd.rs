@@ -58,6 +58,10 @@ pub struct CurveArgs {
     /// difference of the two.
     #[arg(long)]
     pub refine: bool,
+    /// With `--kind fold`: only the first fold along the branch from its
+    /// Hopf point (the continuation stops there).
+    #[arg(long = "first-fold")]
+    pub first_fold: bool,
     /// Worker threads over γ [default: the CPUs available to this process].
     #[arg(long, allow_hyphen_values = true)]
     pub jobs: Option<i64>,
@@ -166,6 +170,7 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
         n: a.n,
         dt_s: a.dt,
         refine: a.refine,
+        first_fold: a.first_fold,
         jobs,
         out: a.out.clone(),
     })

@@ -5,7 +5,7 @@
 
 use crate::figs::common::{Ctx, FigError, Outcome};
 use crate::figs::{
-    appendix_b, attractors, bifurcation, fig1, fig2, fig3, fig4, fig5, report, sensitivity,
+    appendix_b, attractors, bifurcation, curves, fig1, fig2, fig3, fig4, fig5, report, sensitivity,
     transition, FIGURES, STANDALONE,
 };
 use std::time::Instant;
@@ -25,6 +25,7 @@ pub fn build_target(id: &str, ctx: &Ctx) -> Result<Outcome, FigError> {
         transition::ID => transition::build(ctx),
         attractors::ID => attractors::build(ctx),
         bifurcation::ID => bifurcation::build(ctx),
+        curves::target::ID => curves::target::build(ctx),
         sensitivity::ID => sensitivity::build(ctx),
         REPORT => report::build(),
         other => {

@@ -20,6 +20,7 @@ fn args(kind: &str, orbit: &str, out: &std::path::Path) -> CurveArgs {
         n: 32,
         dt: 0.05,
         refine: false,
+        first_fold: false,
         jobs: Some(1),
         out: out.to_path_buf(),
     }
@@ -276,4 +277,70 @@ fn bad_input_is_refused_and_writes_nothing() {
     assert_eq!(s.gammas.len(), 5);
     assert_eq!(s.gammas[0], 1e-5);
     assert_eq!(s.gammas[4], 1e-4);
+}
+
+/// An event tracked from one γ to the next (`track_event`, from the event's
+/// orbit) against the same event located on the whole branch continued
+/// from its Hopf point at the new γ: two computations of one root of the
+/// discrete test function, so they agree to the sum of their error
+/// estimates (each the located root's: the crossing's bracket width, the
+/// fold's bracket spread plus Newton step).
+fn tracked_agrees_with_whole(kind: &str, orbit: &str, first_fold: bool, g0: f64, g1: f64) {
+    use figures::figs::curves::chain::track_options;
+    use solver::orbit::continuation::{track_event, Tracked};
+    let mut s = spec(kind, orbit, 13.0);
+    s.first_fold = first_fold;
+    let (r0, n0) = points_at(&s, g0, 32, 0.05);
+    let a = r0
+        .first()
+        .unwrap_or_else(|| panic!("no {kind} at γ {g0}: {n0:?}"));
+    let what = if s.kind == CurveKind::Fold {
+        Tracked::Fold
+    } else {
+        Tracked::Crossing(a.class)
+    };
+    let base = Params {
+        gamma: g1,
+        n: 32,
+        ..Params::default()
+    };
+    let run = track_event(
+        &base,
+        s.branch.unwrap(),
+        a.seed.as_ref().expect("a seed"),
+        0.0,
+        what,
+        &track_options(0.05),
+    )
+    .unwrap();
+    let (t_pe, t_err) = match what {
+        Tracked::Fold => (run.folds[0].pe, run.folds[0].pe_error),
+        Tracked::Crossing(_) => (run.crossings[0].pe, run.crossings[0].pe_error),
+    };
+    let (r1, n1) = points_at(&s, g1, 32, 0.05);
+    let b = r1
+        .first()
+        .unwrap_or_else(|| panic!("no {kind} at γ {g1}: {n1:?}"));
+    assert!(
+        (t_pe - b.pe).abs() <= t_err + b.pe_error,
+        "{kind} at γ {g1}: tracked {t_pe} ± {t_err}, whole branch {} ± {}",
+        b.pe,
+        b.pe_error
+    );
+    // The event moved: tracking did not return its start.
+    assert!(
+        (t_pe - a.pe).abs() > 10.0 * (t_err + a.pe_error),
+        "{t_pe} vs {}",
+        a.pe
+    );
+}
+
+#[test]
+fn a_tracked_torus_point_is_the_whole_branch_s() {
+    tracked_agrees_with_whole("torus", "symmetric", false, 5.623413251903e-6, 1e-5);
+}
+
+#[test]
+fn a_tracked_first_fold_is_the_whole_branch_s() {
+    tracked_agrees_with_whole("fold", "antisymmetric", true, 1e-9, 3.162277660168e-9);
 }

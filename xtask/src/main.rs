@@ -18,6 +18,8 @@ targets:
                           one figure             (porodrop figure <name> [flags])
   attractors              Fig. 3 as attractors   (porodrop figure attractors [flags];
                           not part of `figures`: ~27 min CPU cold, cached)
+  curves                  Fig. 3's boundaries as bifurcation curves (porodrop figure curves
+                          [flags]; after fig3; not part of `figures`: costly cold, cached)
   bench                   benchmarks             (porodrop bench [--quick] [--out DIR])
   report                  the report             (porodrop figure report [flags])
   publish                 copy data/paper/ (figures, report) into the committed paper/
@@ -40,7 +42,7 @@ in data/paper/); only `publish` writes the committed paper/.
 
 The single dev profile (opt-level 3) is used throughout; --release is never passed.";
 
-const FIGURES: [&str; 10] = [
+const FIGURES: [&str; 11] = [
     "fig1",
     "fig2",
     "fig3",
@@ -48,6 +50,7 @@ const FIGURES: [&str; 10] = [
     "fig5",
     "appendix_b",
     "bifurcation",
+    "curves",
     "transition",
     "attractors",
     "sensitivity",

@@ -74,7 +74,13 @@ pub const FIGURES: &[FigureTarget] = &[
 
 /// Targets `cargo xtask figures` does not run (too costly cold for its
 /// budget; each is cached and built by `cargo xtask <id>`).
-pub const STANDALONE: &[FigureTarget] = &[FigureTarget {
-    id: attractors::ID,
-    caption: "Fig. 3's cells as attractors: which of the symmetric and antisymmetric periodic orbits is stable at each cell, and the cells still switching inside the analysis window",
-}];
+pub const STANDALONE: &[FigureTarget] = &[
+    FigureTarget {
+        id: attractors::ID,
+        caption: "Fig. 3's cells as attractors: which of the symmetric and antisymmetric periodic orbits is stable at each cell, and the cells still switching inside the analysis window",
+    },
+    FigureTarget {
+        id: curves::target::ID,
+        caption: "Not a paper figure: Fig. 3's boundaries as bifurcation curves over (γ, Pe) — Hopf points, the symmetric orbit's torus and period-doubling points, the moving orbit's first fold — drawn over Fig. 3 and the attractor map",
+    },
+];

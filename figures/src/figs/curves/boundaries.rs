@@ -403,6 +403,8 @@ mod tests {
 
     fn point(kind: CurveKind, orbit: &'static str, gamma: f64, pe: f64, err: f64) -> CurveRow {
         CurveRow {
+            maximum: None,
+            seed: None,
             kind: kind.name(),
             orbit,
             gamma_kg_s: gamma,

@@ -35,6 +35,20 @@ const TRACK_POINTS: usize = 12;
 /// Half-width of the tracking march's Pe window around the predicted Pe.
 const TRACK_PE_WINDOW: f64 = 1.0;
 
+/// The tracking settings of a curve at step `dt_s` (s): the curve's
+/// continuation settings, at most `TRACK_POINTS` steps, `h` = `TRACK_H`,
+/// a Pe window of ± `TRACK_PE_WINDOW`.
+pub fn track_options(dt_s: f64) -> TrackOptions {
+    TrackOptions {
+        continuation: solver::orbit::continuation::ContinuationOptions {
+            max_points: TRACK_POINTS,
+            ..curve_options(dt_s)
+        },
+        h: TRACK_H,
+        pe_window: TRACK_PE_WINDOW,
+    }
+}
+
 /// A piece of a curve: its points, in γ order.
 struct Piece {
     rows: Vec<CurveRow>,
@@ -63,6 +77,36 @@ fn same_event(a: &CurveRow, b: &CurveRow) -> bool {
         && (a.pe - b.pe).abs() <= a.pe_error + b.pe_error + 1e-6
 }
 
+/// Track the piece's last point to `gamma`; where that fails, through the
+/// geometric mean of the two γ first (the tracking's corrector starts from
+/// the seed's orbit, so a shorter step in γ starts it closer), up to
+/// `halvings` times. Points at the intermediate γ are not kept.
+fn track_halving(
+    spec: &CurveSpec,
+    piece: &Piece,
+    gamma: f64,
+    n: usize,
+    dt_s: f64,
+    halvings: usize,
+) -> Result<CurveRow, String> {
+    let first = track(spec, piece, gamma, n, dt_s);
+    let Err(e) = first else { return first };
+    let g0 = piece.rows.last().map_or(0.0, |l| l.gamma_kg_s);
+    if halvings == 0 || g0 <= 0.0 {
+        return Err(e);
+    }
+    let mid = (g0 * gamma).sqrt();
+    let r = track_halving(spec, piece, mid, n, dt_s, halvings - 1)
+        .map_err(|m| format!("{e}; through γ = {mid:e}: {m}"))?;
+    let mut rows = piece.rows.clone();
+    rows.push(r);
+    track_halving(spec, &Piece { rows }, gamma, n, dt_s, halvings - 1)
+        .map_err(|m| format!("{e}; from γ = {mid:e}: {m}"))
+}
+
+/// Most halvings of a γ step ([`track_halving`]).
+const TRACK_HALVINGS: usize = 2;
+
 /// Track `row` (a point at another γ) to `gamma`: the located point, or why
 /// not.
 fn track(
@@ -85,14 +129,7 @@ fn track(
     } else {
         Tracked::Crossing(last.class)
     };
-    let opts = TrackOptions {
-        continuation: solver::orbit::continuation::ContinuationOptions {
-            max_points: TRACK_POINTS,
-            ..curve_options(dt_s)
-        },
-        h: TRACK_H,
-        pe_window: TRACK_PE_WINDOW,
-    };
+    let opts = track_options(dt_s);
     let run = track_event(
         &base,
         branch,
@@ -177,7 +214,7 @@ pub fn chain_rows(
         let mut survivors: Vec<Piece> = Vec::new();
         let mut lost = false;
         for mut p in std::mem::take(&mut active) {
-            match track(spec, &p, g, n, dt_s) {
+            match track_halving(spec, &p, g, n, dt_s, TRACK_HALVINGS) {
                 Ok(r) if in_range(r.pe) => {
                     if survivors
                         .iter()

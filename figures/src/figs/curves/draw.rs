@@ -473,6 +473,8 @@ mod tests {
 
     fn pt(kind: CurveKind, orbit: &'static str, gamma: f64, pe: f64) -> CurveRow {
         CurveRow {
+            maximum: None,
+            seed: None,
             kind: kind.name(),
             orbit,
             gamma_kg_s: gamma,

@@ -9,3 +9,4 @@ pub mod chain;
 pub mod draw;
 pub mod points;
 pub mod read;
+pub mod target;

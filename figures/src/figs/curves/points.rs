@@ -9,7 +9,9 @@
 //! `data/README.md`, `curves/curves.parquet`).
 
 use crate::figs::common::FigError;
-use solver::orbit::continuation::{continue_branch, ContinuationOptions, Crossing, Seed};
+use solver::orbit::continuation::{
+    continue_branch_watching, ContinuationOptions, Crossing, Seed, Watch,
+};
 use solver::orbit::shooting::ShootingOptions;
 use solver::orbit::Branch;
 use solver::stability::{critical_pe, Symmetry};
@@ -61,6 +63,9 @@ pub struct CurveSpec {
     pub dt_s: f64,
     /// Error estimates by (N + 16, dt / 2).
     pub refine: bool,
+    /// Folds: only the first along the branch from its Hopf point (where
+    /// the branch first turns back in Pe); the continuation stops there.
+    pub first_fold: bool,
     /// Worker threads.
     pub jobs: usize,
     /// Output file.
@@ -211,17 +216,26 @@ pub fn points_at(
         }
         return (rows, notes);
     };
-    let run = match continue_branch(&p, branch, 0.0, spec.pe_max, &curve_options(dt_s)) {
-        Ok(r) => r,
-        Err(e) => {
-            notes.push(format!(
+    // Only what the curve needs: a fold curve locates no crossings, a
+    // crossing curve no folds.
+    let watch = Watch {
+        classes: [spec.kind != CurveKind::Fold; 2],
+        folds: spec.kind == CurveKind::Fold,
+        stop_at_fold: spec.kind == CurveKind::Fold && spec.first_fold,
+        stop_at_crossing: false,
+    };
+    let run =
+        match continue_branch_watching(&p, branch, 0.0, spec.pe_max, &curve_options(dt_s), watch) {
+            Ok(r) => r,
+            Err(e) => {
+                notes.push(format!(
                 "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range}: {e}",
                 spec.kind.name(),
                 branch.name()
             ));
-            return (rows, notes);
-        }
-    };
+                return (rows, notes);
+            }
+        };
     if spec.kind != CurveKind::Fold {
         for u in &run.unlocated {
             notes.push(format!("γ = {gamma:e} kg/s, N {n}: {u}"));
@@ -332,5 +346,15 @@ pub fn curve_frame(rows: &[CurveRow]) -> Result<polars::prelude::DataFrame, FigE
         f("pe_error", &|r| r.pe_error),
         Column::new("n".into(), rows.iter().map(|r| r.n).collect::<Vec<u32>>()),
         f("dt_s", &|r| r.dt_s),
+        s("class", &|r| match r.class {
+            Symmetry::Symmetric => "symmetric",
+            Symmetry::Antisymmetric => "antisymmetric",
+        }),
+        Column::new(
+            "fold_maximum".into(),
+            rows.iter()
+                .map(|r| r.maximum)
+                .collect::<Vec<Option<bool>>>(),
+        ),
     ])?)
 }

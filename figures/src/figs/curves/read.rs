@@ -1,10 +1,10 @@
 //! Reading `curves/curves.parquet` back into [`CurveRow`]s: the inverse of
 //! [`super::points::curve_frame`].
 //!
-//! The file has no column for the symmetry class of the deciding
-//! multiplier; a row's `class` is read from a `class` column when the file
-//! has one (`symmetric` or `antisymmetric`), else it is the class of its
-//! orbit (for `hopf` rows that is exact: the class of the HSS mode).
+//! The `class` column is the symmetry class of the deciding multiplier
+//! (`symmetric` or `antisymmetric`), which may differ from the orbit's;
+//! `fold_maximum` the fold's orientation (null for the other kinds). The
+//! seeds of tracking are not stored.
 
 use super::points::{CurveKind, CurveRow};
 use crate::figs::common::FigError;
@@ -54,10 +54,10 @@ pub fn frame_curves(df: &DataFrame) -> Result<Vec<CurveRow>, FigError> {
             .collect())
     };
     let (kind, orbit) = (s("kind")?, s("orbit")?);
-    let class = if df.get_column_names().iter().any(|c| c.as_str() == "class") {
-        Some(s("class")?)
-    } else {
-        None
+    let class = s("class")?;
+    let maximum: Vec<Option<bool>> = {
+        let ca = df.column("fold_maximum")?.bool()?;
+        (0..ca.len()).map(|i| ca.get(i)).collect()
     };
     let (gamma, pe, period) = (f("gamma_kg_s")?, f("pe")?, f("period_s")?);
     let (modulus, argument) = (f("multiplier_modulus")?, f("multiplier_argument_rad")?);
@@ -79,14 +79,10 @@ pub fn frame_curves(df: &DataFrame) -> Result<Vec<CurveRow>, FigError> {
             let branch = o
                 .and_then(branch_of)
                 .ok_or_else(|| bad(format!("orbit {o:?} in row {i}")))?;
-            let class = match &class {
-                Some(c) => {
-                    let c = c[i].as_deref();
-                    c.and_then(class_of)
-                        .ok_or_else(|| bad(format!("class {c:?} in row {i}")))?
-                }
-                None => branch.class(),
-            };
+            let c = class[i].as_deref();
+            let class = c
+                .and_then(class_of)
+                .ok_or_else(|| bad(format!("class {c:?} in row {i}")))?;
             Ok(CurveRow {
                 kind: kind.name(),
                 orbit: branch.name(),
@@ -99,6 +95,8 @@ pub fn frame_curves(df: &DataFrame) -> Result<Vec<CurveRow>, FigError> {
                 n: n[i].ok_or_else(|| bad(format!("null n in row {i}")))?,
                 dt_s: num(&dt, "dt_s", i)?,
                 class,
+                maximum: maximum[i],
+                seed: None,
             })
         })
         .collect()
@@ -118,6 +116,8 @@ mod tests {
     fn row(kind: CurveKind, orbit: Branch, gamma: f64, pe: f64) -> CurveRow {
         let hopf = kind == CurveKind::Hopf;
         CurveRow {
+            maximum: None,
+            seed: None,
             kind: kind.name(),
             orbit: orbit.name(),
             gamma_kg_s: gamma,
@@ -186,13 +186,10 @@ mod tests {
     }
 
     #[test]
-    fn a_class_column_overrides_the_orbit_class() {
-        let mut df = curve_frame(&[row(CurveKind::Torus, Branch::Symmetric, 1e-5, 7.0)]).unwrap();
-        df.with_column(polars::prelude::Column::new(
-            "class".into(),
-            vec!["antisymmetric"],
-        ))
-        .unwrap();
+    fn the_class_of_the_multiplier_is_kept_apart_from_the_orbit() {
+        let mut r = row(CurveKind::Torus, Branch::Symmetric, 1e-5, 7.0);
+        r.class = Symmetry::Antisymmetric;
+        let df = curve_frame(&[r]).unwrap();
         let back = frame_curves(&df).unwrap();
         assert_eq!(back[0].class, Symmetry::Antisymmetric);
         assert_eq!(back[0].orbit, "symmetric");

@@ -117,6 +117,8 @@ mod tests {
         crate::io::write_parquet_atomic(&root.join(CELLS), &mut rows_frame(&cells).unwrap(), &[])
             .unwrap();
         let hopf = CurveRow {
+            maximum: None,
+            seed: None,
             kind: "hopf",
             orbit: "symmetric",
             gamma_kg_s: 1e-5,

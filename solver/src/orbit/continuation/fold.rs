@@ -18,6 +18,9 @@ use crate::orbit::{Branch, Orbit};
 use crate::params::Params;
 use crate::root::Illinois;
 
+/// A unit tangent `(t_y, t_τ, t_Pe)`.
+type Direction = (Vec<f64>, f64, f64);
+
 /// Relative tolerance of the root in `s` (of the bracket's length).
 pub const FOLD_S_TOL: f64 = 1e-7;
 
@@ -105,7 +108,9 @@ fn root(base: &Params, set: &Setting, a: &End, b: &End, steps: usize) -> Result<
     let tol = FOLD_S_TOL * sb;
     let mut it = Illinois::new(0.0, a.psi, sb, b.psi).guarded(tol);
     let (mut pe_a, mut pe_b) = (a.pe, b.pe);
-    let mut best: Option<(f64, f64, f64, Orbit, (Vec<f64>, f64, f64))> = None;
+    // The iterate with the smallest |ψ|: |ψ|, Pe, the Newton Pe error, the
+    // orbit and its exact tangent.
+    let mut best: Option<(f64, f64, f64, Orbit, Direction)> = None;
     let mut last_s = f64::NAN;
     let mut evaluations = 0;
     while it.b - it.a > tol && evaluations < MAX_EVALS {

@@ -6,7 +6,7 @@ use super::corrector::{correct, Jac};
 use super::events::{locate, unstable_counts};
 use super::fold::{locate_fold, real_multiplier_nearest_one, End, Setting};
 use super::tangent::{exact_tangent, unit};
-use super::types::{BranchPoint, ContinuationOptions, Crossing, Fold};
+use super::types::{BranchPoint, ContinuationOptions, Crossing, Fold, Watch};
 use crate::error::Result;
 use crate::model::Model;
 use crate::orbit::floquet::Multiplier;
@@ -46,30 +46,6 @@ pub(super) struct ArcStart<'a> {
     /// orbit (not the Hopf point): the first point of the march, so that a
     /// crossing between it and the next point is seen.
     pub(super) first: Option<(BranchPoint, Jac)>,
-}
-
-/// What a [`march`] watches for and when it stops.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Watch {
-    /// Locate crossings of the unit circle by multipliers of these classes
-    /// `[symmetric, antisymmetric]`.
-    pub(super) classes: [bool; 2],
-    /// Stop after the first fold.
-    pub(super) stop_at_fold: bool,
-    /// Stop after the first located crossing.
-    pub(super) stop_at_crossing: bool,
-}
-
-impl Watch {
-    /// A whole branch: crossings of both classes, stopping at the first fold
-    /// only if asked.
-    pub(super) fn branch(stop_at_fold: bool) -> Self {
-        Watch {
-            classes: [true, true],
-            stop_at_fold,
-            stop_at_crossing: false,
-        }
-    }
 }
 
 /// The march's points, crossings, folds, why it stopped, and the crossings
@@ -179,10 +155,15 @@ pub(super) fn march(
         // oriented along the direction of travel (the secant from `prev`);
         // the secant's where the exact one cannot be formed (a singular
         // bordered matrix).
-        let psi = exact_tangent(base, basis, t_h, &c, (&t.0, t.1, t.2), branch.map_kind())
-            .map_or(t.2, |e| e.v.2);
+        // Without folds watched, the secant's (no exact tangent formed).
+        let psi = if watch.folds {
+            exact_tangent(base, basis, t_h, &c, (&t.0, t.1, t.2), branch.map_kind())
+                .map_or(t.2, |e| e.v.2)
+        } else {
+            t.2
+        };
         // A fold: ψ changed sign between `prev` and the new point.
-        let fold = if psi_prev * psi < 0.0 {
+        let fold = if watch.folds && psi_prev * psi < 0.0 {
             let set = Setting {
                 basis,
                 branch,

@@ -67,6 +67,8 @@ mod types;
 
 pub use events::CROSSING_TOL_PE;
 pub use fold::{real_multiplier_nearest_one, FOLD_S_TOL};
-pub use start::{continue_branch, continue_branch_until, continue_from, hopf_mode};
+pub use start::{
+    continue_branch, continue_branch_until, continue_branch_watching, continue_from, hopf_mode,
+};
 pub use track::{track_event, TrackOptions, Tracked};
-pub use types::{BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known, Seed};
+pub use types::{BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known, Seed, Watch};

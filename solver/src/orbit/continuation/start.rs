@@ -2,9 +2,9 @@
 //! the first tangent, its imaginary part as the phase vector) and from two
 //! known orbits (their secant as the first tangent).
 
-use super::march::{march, ArcStart, Watch};
+use super::march::{march, ArcStart};
 use super::tangent::unit;
-use super::types::{BranchRun, ContinuationOptions, Known};
+use super::types::{BranchRun, ContinuationOptions, Known, Watch};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::orbit::period_map::FlowMap;
@@ -80,6 +80,26 @@ pub fn continue_branch_until(
     opts: &ContinuationOptions,
     stop_at_fold: bool,
 ) -> Result<BranchRun> {
+    continue_branch_watching(
+        base,
+        branch,
+        pe_min,
+        pe_max,
+        opts,
+        Watch::branch(stop_at_fold),
+    )
+}
+
+/// [`continue_branch`] watching only what `watch` asks for (a fold curve
+/// needs no crossings, a crossing curve no folds).
+pub fn continue_branch_watching(
+    base: &Params,
+    branch: Branch,
+    pe_min: f64,
+    pe_max: f64,
+    opts: &ContinuationOptions,
+    watch: Watch,
+) -> Result<BranchRun> {
     let crit = critical_pe(base, branch.class(), 0.0, 40.0, 0.5, 1e-9)?;
     let pe_h = crit.pe_cr.ok_or_else(|| {
         Error::Invalid(format!(
@@ -110,15 +130,8 @@ pub fn continue_branch_until(
         ds: opts.ds0,
         first: None,
     };
-    let (points, crossings, folds, stop, unlocated) = march(
-        base,
-        branch,
-        start,
-        pe_min,
-        pe_max,
-        opts,
-        Watch::branch(stop_at_fold),
-    )?;
+    let (points, crossings, folds, stop, unlocated) =
+        march(base, branch, start, pe_min, pe_max, opts, watch)?;
     Ok(BranchRun {
         branch,
         pe_hopf: pe_h,

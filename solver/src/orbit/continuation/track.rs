@@ -24,9 +24,9 @@
 //! caller decides, by a whole branch at that γ.
 
 use super::corrector::correct;
-use super::march::{march, ArcStart, Watch};
+use super::march::{march, ArcStart};
 use super::tangent::{exact_tangent, unit};
-use super::types::{BranchPoint, BranchRun, ContinuationOptions, Seed};
+use super::types::{BranchPoint, BranchRun, ContinuationOptions, Seed, Watch};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::orbit::period_map::FlowMap;
@@ -158,11 +158,13 @@ pub fn track_event(
     let watch = match what {
         Tracked::Fold => Watch {
             classes: [false, false],
+            folds: true,
             stop_at_fold: true,
             stop_at_crossing: false,
         },
         Tracked::Crossing(c) => Watch {
             classes: [c == Symmetry::Symmetric, c == Symmetry::Antisymmetric],
+            folds: false,
             stop_at_fold: false,
             stop_at_crossing: true,
         },

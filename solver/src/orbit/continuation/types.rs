@@ -157,3 +157,32 @@ pub struct Fold {
     #[serde(skip)]
     pub seed: Option<Seed>,
 }
+
+/// What a continuation run watches for and when it stops.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Watch {
+    /// Locate crossings of the unit circle by multipliers of these classes
+    /// `[symmetric, antisymmetric]`.
+    pub classes: [bool; 2],
+    /// Locate folds (the exact tangent at every point, two plain maps and
+    /// one LU; without, the test function is the secant's Pe component and
+    /// no fold is located).
+    pub folds: bool,
+    /// Stop after the first fold.
+    pub stop_at_fold: bool,
+    /// Stop after the first located crossing.
+    pub stop_at_crossing: bool,
+}
+
+impl Watch {
+    /// A whole branch: crossings of both classes and folds, stopping at the
+    /// first fold only if asked.
+    pub fn branch(stop_at_fold: bool) -> Self {
+        Watch {
+            classes: [true, true],
+            folds: true,
+            stop_at_fold,
+            stop_at_crossing: false,
+        }
+    }
+}

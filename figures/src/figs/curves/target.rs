@@ -1,0 +1,232 @@
+//! The `curves` target (`cargo xtask curves`): Fig. 3's boundaries as
+//! bifurcation curves over its own γ rows, Pe 4–13.
+//!
+//! - `hopf`, `hss`: the Hopf points of both symmetry classes;
+//! - `torus` and `period_doubling`, `symmetric`: where the symmetric orbit's
+//!   multipliers cross the unit circle (its stability window);
+//! - `fold`, `antisymmetric`: the first fold of the moving orbit's branch
+//!   from its Hopf point, where it first turns back in Pe.
+//!
+//! Each orbit curve is traced in γ by tracking ([`super::chain`]) at
+//! `N` 32, dt 0.05 s and again at `N` 48, dt 0.025 s; a point's `pe_error`
+//! is the difference of the two. Each curve is cached as Parquet under
+//! `data/cache/curves-<key>.parquet`, keyed by [`crate::revision::key`] of
+//! its spec (which covers the source). Written: `data/curves/curves.parquet`
+//! (schema in `data/README.md`), `summary.json` (points per curve, the notes
+//! of the tracing, key numbers at γ 1e-5 kg/s), and the curves drawn over
+//! Fig. 3 and, where `cargo xtask attractors` has run, the attractor map.
+
+use super::chain::curve_rows;
+use super::draw::{plot_over_attractors, plot_over_fig3, ATTRACTORS_STEM, FIG3_STEM};
+use super::points::{curve_frame, CurveKind, CurveRow, CurveSpec};
+use super::read::frame_curves;
+use crate::figs::attractors::draw::read_map_cells;
+use crate::figs::common::*;
+use crate::figs::fig3::{frame_rows, Config as Fig3Config};
+use crate::io::parquet::meta_get;
+use rayon::prelude::*;
+use solver::orbit::Branch;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Target id.
+pub const ID: &str = "curves";
+
+/// Nodes of the coarse curves (the refined ones: `N + 16`).
+pub const N: usize = 32;
+
+/// Target step of the coarse curves' period maps (s; the refined: half).
+pub const DT_S: f64 = 0.05;
+
+/// The curves computed: kind and branch (`None`: the HSS).
+pub const CURVES: [(CurveKind, Option<Branch>); 4] = [
+    (CurveKind::Hopf, None),
+    (CurveKind::Torus, Some(Branch::Symmetric)),
+    (CurveKind::PeriodDoubling, Some(Branch::Symmetric)),
+    (CurveKind::Fold, Some(Branch::Antisymmetric)),
+];
+
+/// A whole branch at least every this many γ of a traced curve (a check
+/// of the tracked points, and where new events are found).
+pub const WHOLE_EVERY: usize = 6;
+
+/// The spec of one curve over Fig. 3's γ rows.
+pub fn spec(kind: CurveKind, branch: Option<Branch>, cfg: &Fig3Config) -> CurveSpec {
+    let mut gammas: Vec<f64> = cfg
+        .grid
+        .gamma_kg_s
+        .iter()
+        .chain(&cfg.grid.beyond_paper_gamma_kg_s)
+        .copied()
+        .collect();
+    gammas.sort_by(f64::total_cmp);
+    gammas.dedup();
+    CurveSpec {
+        kind,
+        branch,
+        gammas,
+        pe_min: cfg.grid.pe_min,
+        pe_max: cfg.grid.pe_max,
+        n: N,
+        dt_s: DT_S,
+        refine: true,
+        first_fold: true,
+        jobs: 1,
+        out: PathBuf::new(),
+    }
+}
+
+/// A curve's rows, the notes of its tracing, and whether it came from the
+/// cache.
+type Curve = (Vec<CurveRow>, Vec<String>, bool);
+
+/// The cache key of a curve's rows.
+fn key(s: &CurveSpec) -> String {
+    let text = format!(
+        "{:?} {:?} {:?} {} {} {} {} {} {} {WHOLE_EVERY}",
+        s.kind, s.branch, s.gammas, s.pe_min, s.pe_max, s.n, s.dt_s, s.refine, s.first_fold
+    );
+    crate::revision::key("porodrop curve v1", &[text.as_bytes()])
+}
+
+/// One curve: from the cache (a file whose `porodrop.cache_key` is the
+/// spec's key, its notes in `porodrop.curve_notes`), or computed and
+/// cached; with its notes and whether it was a hit.
+fn one(s: &CurveSpec, force: bool) -> Result<Curve, FigError> {
+    let k = key(s);
+    let path = data_root()
+        .join("cache")
+        .join(format!("curves-{k}.parquet"));
+    if !force {
+        if let Ok((df, meta)) = crate::io::read_parquet(&path) {
+            let ours = meta_get(&meta, "porodrop.cache_key") == Some(k.as_str());
+            let notes = meta_get(&meta, "porodrop.curve_notes")
+                .and_then(|t| serde_json::from_str::<Vec<String>>(t).ok());
+            if let (true, Some(notes), Ok(rows)) = (ours, notes, frame_curves(&df)) {
+                return Ok((rows, notes, true));
+            }
+        }
+    }
+    let (rows, notes) = curve_rows(s, WHOLE_EVERY)?;
+    let mut df = curve_frame(&rows)?;
+    let meta = vec![
+        ("porodrop.figure".to_string(), ID.to_string()),
+        ("porodrop.cache_key".into(), k),
+        (
+            "porodrop.curve_notes".into(),
+            serde_json::to_string(&notes).map_err(|e| FigError::Other(e.to_string()))?,
+        ),
+        ("porodrop.solver_version".into(), solver::VERSION.into()),
+        (
+            "porodrop.code_revision".into(),
+            crate::revision::CODE_REVISION.to_string(),
+        ),
+    ];
+    crate::io::write_parquet_atomic(&path, &mut df, &meta)?;
+    Ok((rows, notes, false))
+}
+
+/// Build the target (Fig. 3's cells must exist: `cargo xtask fig3`).
+pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
+    let cfg = Fig3Config::load()?;
+    let specs: Vec<CurveSpec> = CURVES.iter().map(|&(k, b)| spec(k, b, &cfg)).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(ctx.jobs)
+        .build()
+        .map_err(|e| FigError::Other(e.to_string()))?;
+    let t0 = Instant::now();
+    let results: Vec<Result<Curve, FigError>> =
+        pool.install(|| specs.par_iter().map(|s| one(s, ctx.force)).collect());
+    let wall = t0.elapsed().as_secs_f64();
+    let mut rows = Vec::new();
+    let mut notes = BTreeMap::new();
+    let mut runs = Vec::new();
+    let mut counts = BTreeMap::new();
+    for (r, s) in results.into_iter().zip(&specs) {
+        let (r, n, hit) = r?;
+        let name = format!("{}_{}", s.kind.name(), s.branch.map_or("hss", |b| b.name()));
+        counts.insert(name.clone(), r.len());
+        if !n.is_empty() {
+            notes.insert(name, n);
+        }
+        runs.push((key(s), hit));
+        rows.extend(r);
+    }
+    rows.sort_by(|a, b| {
+        (a.kind, a.orbit)
+            .cmp(&(b.kind, b.orbit))
+            .then(a.gamma_kg_s.total_cmp(&b.gamma_kg_s))
+            .then(a.pe.total_cmp(&b.pe))
+    });
+    let dir = data_dir(ID);
+    let pq = dir.join("curves.parquet");
+    let meta = vec![
+        ("porodrop.figure".to_string(), ID.to_string()),
+        ("porodrop.version".into(), env!("CARGO_PKG_VERSION").into()),
+        ("porodrop.git_commit".into(), git_commit()),
+        ("porodrop.n".into(), N.to_string()),
+        ("porodrop.dt_s".into(), DT_S.to_string()),
+        ("porodrop.refine".into(), "true".into()),
+    ];
+    let mut df = curve_frame(&rows)?;
+    crate::io::write_parquet_atomic(&pq, &mut df, &meta)?;
+    let numbers = key_numbers(&rows);
+    let mut paths = vec![pq];
+    let cells_path = data_root().join("fig3").join("phase_diagram.parquet");
+    let (cells_df, _) = crate::io::read_parquet(&cells_path).map_err(|e| {
+        FigError::Other(format!(
+            "curves: Fig. 3's cells {} cannot be read ({e}): run `cargo xtask fig3` first",
+            cells_path.display()
+        ))
+    })?;
+    let cells = frame_rows(&cells_df)?;
+    let stem = figure_dir().join(FIG3_STEM);
+    plot_over_fig3(&rows, &cells, &stem)?;
+    paths.extend([stem.with_extension("png"), stem.with_extension("svg")]);
+    let att = data_root().join("attractors").join("attractors.parquet");
+    if att.exists() {
+        let map = read_map_cells(&att)?;
+        let stem = figure_dir().join(ATTRACTORS_STEM);
+        plot_over_attractors(&rows, &map, &stem)?;
+        paths.extend([stem.with_extension("png"), stem.with_extension("svg")]);
+    }
+    let sum = dir.join("summary.json");
+    let mut m = summary_of(&numbers);
+    m.insert("points".into(), serde_json::json!(counts));
+    m.insert("notes".into(), serde_json::json!(notes));
+    m.insert(
+        "resolution".into(),
+        serde_json::json!({"n": N, "dt_s": DT_S, "refined_n": N + 16, "refined_dt_s": 0.5 * DT_S}),
+    );
+    m.insert("wall_s".into(), serde_json::json!(wall));
+    write_summary(&sum, &m)?;
+    paths.push(sum);
+    Ok(Outcome {
+        numbers,
+        runs,
+        paths,
+    })
+}
+
+/// The key numbers: each curve's Pe at γ 1e-5 kg/s (the lowest point of a
+/// kind there) with its error estimate.
+fn key_numbers(rows: &[CurveRow]) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.gamma_kg_s == 1e-5) {
+        let k = format!("{}_{}_{}_pe_1e-5", r.kind, r.orbit, class_name(r));
+        if !out.contains_key(&k) {
+            out.insert(format!("error_estimate.{k}"), r.pe_error);
+            out.insert(k, r.pe);
+        }
+    }
+    out
+}
+
+/// `symmetric` or `antisymmetric`: the deciding multiplier's class.
+fn class_name(r: &CurveRow) -> &'static str {
+    match r.class {
+        solver::stability::Symmetry::Symmetric => "symmetric",
+        solver::stability::Symmetry::Antisymmetric => "antisymmetric",
+    }
+}
