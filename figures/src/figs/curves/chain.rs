@@ -291,11 +291,74 @@ pub fn chain_rows(
     (rows, notes)
 }
 
-/// Every point of the curve, sorted by γ then Pe, and the notes. Hopf
-/// points: each γ on its own, over `spec.jobs` threads. Orbit events: γ = 0
-/// from its whole branch, the positive γ traced by [`chain_rows`] (with
-/// `--refine` the refined chain beside the coarse one), a whole branch at
-/// least every `whole_every` γ.
+/// The points of `spec`'s curve at `n` nodes and step `dt_s` (s), and the
+/// notes, on the current rayon pool. Hopf points: each γ on its own, in
+/// parallel. Orbit events: γ = 0 from its whole branch, the positive γ
+/// traced by [`chain_rows`] (a whole branch at least every `whole_every` γ).
+pub fn trace(
+    spec: &CurveSpec,
+    n: usize,
+    dt_s: f64,
+    whole_every: usize,
+) -> (Vec<CurveRow>, Vec<String>) {
+    if spec.branch.is_none() {
+        let per: Vec<(Vec<CurveRow>, Vec<String>)> = spec
+            .gammas
+            .par_iter()
+            .map(|&g| points_at(spec, g, n, dt_s))
+            .collect();
+        let (mut r, mut m) = (Vec::new(), Vec::new());
+        for (a, b) in per {
+            r.extend(a);
+            m.extend(b);
+        }
+        return (r, m);
+    }
+    let positive: Vec<f64> = spec.gammas.iter().copied().filter(|&g| g > 0.0).collect();
+    let ((mut r, mut m), (r0, m0)) = rayon::join(
+        || chain_rows(spec, &positive, n, dt_s, whole_every),
+        || {
+            if spec.gammas.contains(&0.0) {
+                points_at(spec, 0.0, n, dt_s)
+            } else {
+                (Vec::new(), Vec::new())
+            }
+        },
+    );
+    r.extend(r0);
+    m.extend(m0);
+    (r, m)
+}
+
+/// The curve's rows from its coarse trace and, with `--refine`, its refined
+/// one (each coarse row's `pe_error` the difference to its refined twin,
+/// [`refine_rows`]), sorted by γ then Pe; the notes of both.
+pub fn combine(
+    coarse: (Vec<CurveRow>, Vec<String>),
+    fine: Option<(Vec<CurveRow>, Vec<String>)>,
+) -> (Vec<CurveRow>, Vec<String>) {
+    let (mut rows, mut notes) = coarse;
+    if let Some((f, fnotes)) = fine {
+        notes.extend(fnotes);
+        refine_rows(&mut rows, &f, &mut notes);
+    }
+    rows.sort_by(|a, b| {
+        a.gamma_kg_s
+            .total_cmp(&b.gamma_kg_s)
+            .then(a.pe.total_cmp(&b.pe))
+    });
+    (rows, notes)
+}
+
+/// The refined resolution of a curve at `n` nodes and step `dt_s`:
+/// `(N + 16, dt / 2)`.
+pub fn refined(n: usize, dt_s: f64) -> (usize, f64) {
+    (n + 16, 0.5 * dt_s)
+}
+
+/// Every point of the curve and the notes ([`trace`], [`combine`]), over
+/// `spec.jobs` threads (with `--refine`, the refined trace beside the
+/// coarse one).
 pub fn curve_rows(
     spec: &CurveSpec,
     whole_every: usize,
@@ -304,54 +367,16 @@ pub fn curve_rows(
         .num_threads(spec.jobs)
         .build()
         .map_err(|e| FigError::Other(e.to_string()))?;
-    let (mut rows, mut notes) = (Vec::new(), Vec::new());
-    let at = |n: usize, dt: f64| -> (Vec<CurveRow>, Vec<String>) {
-        if spec.branch.is_none() {
-            let per: Vec<(Vec<CurveRow>, Vec<String>)> = spec
-                .gammas
-                .par_iter()
-                .map(|&g| points_at(spec, g, n, dt))
-                .collect();
-            let (mut r, mut m) = (Vec::new(), Vec::new());
-            for (a, b) in per {
-                r.extend(a);
-                m.extend(b);
-            }
-            return (r, m);
-        }
-        let positive: Vec<f64> = spec.gammas.iter().copied().filter(|&g| g > 0.0).collect();
-        let ((mut r, mut m), (r0, m0)) = rayon::join(
-            || chain_rows(spec, &positive, n, dt, whole_every),
-            || {
-                if spec.gammas.contains(&0.0) {
-                    points_at(spec, 0.0, n, dt)
-                } else {
-                    (Vec::new(), Vec::new())
-                }
-            },
-        );
-        r.extend(r0);
-        m.extend(m0);
-        (r, m)
-    };
-    pool.install(|| {
+    Ok(pool.install(|| {
         if spec.refine {
-            let ((c, cn), (f, fnotes)) = rayon::join(
-                || at(spec.n, spec.dt_s),
-                || at(spec.n + 16, 0.5 * spec.dt_s),
+            let (n2, dt2) = refined(spec.n, spec.dt_s);
+            let (c, f) = rayon::join(
+                || trace(spec, spec.n, spec.dt_s, whole_every),
+                || trace(spec, n2, dt2, whole_every),
             );
-            rows = c;
-            notes = cn;
-            notes.extend(fnotes);
-            refine_rows(&mut rows, &f, &mut notes);
+            combine(c, Some(f))
         } else {
-            (rows, notes) = at(spec.n, spec.dt_s);
+            combine(trace(spec, spec.n, spec.dt_s, whole_every), None)
         }
-    });
-    rows.sort_by(|a, b| {
-        a.gamma_kg_s
-            .total_cmp(&b.gamma_kg_s)
-            .then(a.pe.total_cmp(&b.pe))
-    });
-    Ok((rows, notes))
+    }))
 }

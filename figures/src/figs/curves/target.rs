@@ -16,7 +16,7 @@
 //! of the tracing, key numbers at γ 1e-5 kg/s), and the curves drawn over
 //! Fig. 3 and, where `cargo xtask attractors` has run, the attractor map.
 
-use super::chain::curve_rows;
+use super::chain::{combine, refined, trace};
 use super::draw::{plot_over_attractors, plot_over_fig3, ATTRACTORS_STEM, FIG3_STEM};
 use super::points::{curve_frame, CurveKind, CurveRow, CurveSpec};
 use super::read::frame_curves;
@@ -77,27 +77,25 @@ pub fn spec(kind: CurveKind, branch: Option<Branch>, cfg: &Fig3Config) -> CurveS
     }
 }
 
-/// A curve's rows, the notes of its tracing, and whether it came from the
-/// cache.
-type Curve = (Vec<CurveRow>, Vec<String>, bool);
+/// A traced curve at one resolution: its rows, the notes of its tracing,
+/// and whether it came from the cache.
+type Traced = (Vec<CurveRow>, Vec<String>, bool);
 
-/// The cache key of a curve's rows.
-fn key(s: &CurveSpec) -> String {
+/// The cache key of a curve's trace at `n` nodes and step `dt_s` (s).
+fn key(s: &CurveSpec, n: usize, dt_s: f64) -> String {
     let text = format!(
-        "{:?} {:?} {:?} {} {} {} {} {} {} {WHOLE_EVERY}",
-        s.kind, s.branch, s.gammas, s.pe_min, s.pe_max, s.n, s.dt_s, s.refine, s.first_fold
+        "{:?} {:?} {:?} {} {} {n} {dt_s} {} {WHOLE_EVERY}",
+        s.kind, s.branch, s.gammas, s.pe_min, s.pe_max, s.first_fold
     );
-    crate::revision::key("porodrop curve v1", &[text.as_bytes()])
+    crate::revision::key("porodrop curve trace v1", &[text.as_bytes()])
 }
 
-/// One curve: from the cache (a file whose `porodrop.cache_key` is the
-/// spec's key, its notes in `porodrop.curve_notes`), or computed and
-/// cached; with its notes and whether it was a hit.
-fn one(s: &CurveSpec, force: bool) -> Result<Curve, FigError> {
-    let k = key(s);
-    let path = data_root()
-        .join("cache")
-        .join(format!("curves-{k}.parquet"));
+/// One curve's trace at `n`, `dt_s`: from the cache (a file whose
+/// `porodrop.cache_key` is its key, its notes in `porodrop.curve_notes`),
+/// or traced and cached.
+fn one(s: &CurveSpec, n: usize, dt_s: f64, force: bool) -> Result<Traced, FigError> {
+    let k = key(s, n, dt_s);
+    let path = data_root().join("cache").join(format!("curves-{k}.parquet"));
     if !force {
         if let Ok((df, meta)) = crate::io::read_parquet(&path) {
             let ours = meta_get(&meta, "porodrop.cache_key") == Some(k.as_str());
@@ -108,7 +106,7 @@ fn one(s: &CurveSpec, force: bool) -> Result<Curve, FigError> {
             }
         }
     }
-    let (rows, notes) = curve_rows(s, WHOLE_EVERY)?;
+    let (rows, notes) = trace(s, n, dt_s, WHOLE_EVERY);
     let mut df = curve_frame(&rows)?;
     let meta = vec![
         ("porodrop.figure".to_string(), ID.to_string()),
@@ -135,22 +133,37 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         .num_threads(ctx.jobs)
         .build()
         .map_err(|e| FigError::Other(e.to_string()))?;
+    // Every curve at both resolutions, as independent tasks on one pool.
+    let (n2, dt2) = refined(N, DT_S);
+    let tasks: Vec<(usize, usize, f64)> = (0..specs.len())
+        .flat_map(|i| [(i, N, DT_S), (i, n2, dt2)])
+        .collect();
     let t0 = Instant::now();
-    let results: Vec<Result<Curve, FigError>> =
-        pool.install(|| specs.par_iter().map(|s| one(s, ctx.force)).collect());
+    let traced: Vec<Result<Traced, FigError>> = pool.install(|| {
+        tasks
+            .par_iter()
+            .map(|&(i, n, dt)| one(&specs[i], n, dt, ctx.force))
+            .collect()
+    });
     let wall = t0.elapsed().as_secs_f64();
+    let mut traced = traced.into_iter();
     let mut rows = Vec::new();
     let mut notes = BTreeMap::new();
     let mut runs = Vec::new();
     let mut counts = BTreeMap::new();
-    for (r, s) in results.into_iter().zip(&specs) {
-        let (r, n, hit) = r?;
+    for s in &specs {
+        let (Some(c), Some(f)) = (traced.next(), traced.next()) else {
+            return Err(FigError::Other("curves: a trace is missing".into()));
+        };
+        let ((cr, cn, ch), (fr, fnotes, fh)) = (c?, f?);
+        runs.push((key(s, N, DT_S), ch));
+        runs.push((key(s, n2, dt2), fh));
+        let (r, n) = combine((cr, cn), Some((fr, fnotes)));
         let name = format!("{}_{}", s.kind.name(), s.branch.map_or("hss", |b| b.name()));
         counts.insert(name.clone(), r.len());
         if !n.is_empty() {
             notes.insert(name, n);
         }
-        runs.push((key(s), hit));
         rows.extend(r);
     }
     rows.sort_by(|a, b| {
