@@ -139,19 +139,6 @@ fn track(
         &opts,
     )
     .map_err(|e| e.to_string())?;
-    let row = |pe, period_s, mm: (f64, f64), pe_error, maximum, seed| CurveRow {
-        gamma_kg_s: gamma,
-        pe,
-        period_s,
-        multiplier_modulus: mm.0,
-        multiplier_argument_rad: mm.1,
-        pe_error,
-        n: n as u32,
-        dt_s,
-        maximum,
-        seed,
-        ..last.clone()
-    };
     if spec.kind == CurveKind::Fold {
         let f = &run.folds[0];
         if Some(f.maximum) != last.maximum {
@@ -160,14 +147,7 @@ fn track(
                 f.pe
             ));
         }
-        Ok(row(
-            f.pe,
-            f.period_s,
-            (f.multiplier_modulus, f.multiplier_argument_rad),
-            f.pe_error,
-            Some(f.maximum),
-            f.seed.clone(),
-        ))
+        Ok(CurveRow::of_fold(branch, gamma, n, dt_s, f))
     } else {
         let c = &run.crossings[0];
         if c.pe_error > CROSSING_TOL_PE {
@@ -184,14 +164,7 @@ fn track(
                 spec.kind.name()
             ));
         }
-        Ok(row(
-            c.pe,
-            c.period_s,
-            (c.modulus, c.argument_rad),
-            c.pe_error,
-            None,
-            c.seed.clone(),
-        ))
+        Ok(CurveRow::of_crossing(spec.kind, branch, gamma, n, dt_s, c))
     }
 }
 

@@ -10,7 +10,7 @@
 
 use crate::figs::common::FigError;
 use solver::orbit::continuation::{
-    continue_branch_watching, ContinuationOptions, Crossing, Seed, Watch,
+    continue_branch_watching, ContinuationOptions, Crossing, Fold, Seed, Watch,
 };
 use solver::orbit::shooting::ShootingOptions;
 use solver::orbit::Branch;
@@ -122,6 +122,55 @@ pub struct CurveRow {
     pub seed: Option<Seed>,
 }
 
+impl CurveRow {
+    /// The `fold` row of `f` on `branch` at friction `gamma` (kg/s), `n`
+    /// nodes and step `dt_s` (s).
+    pub fn of_fold(branch: Branch, gamma: f64, n: usize, dt_s: f64, f: &Fold) -> CurveRow {
+        CurveRow {
+            kind: CurveKind::Fold.name(),
+            orbit: branch.name(),
+            gamma_kg_s: gamma,
+            pe: f.pe,
+            period_s: f.period_s,
+            multiplier_modulus: f.multiplier_modulus,
+            multiplier_argument_rad: f.multiplier_argument_rad,
+            pe_error: f.pe_error,
+            n: n as u32,
+            dt_s,
+            class: branch.class(),
+            maximum: Some(f.maximum),
+            seed: f.seed.clone(),
+        }
+    }
+
+    /// The row of kind `kind` of crossing `c` on `branch` at friction
+    /// `gamma` (kg/s), `n` nodes and step `dt_s` (s).
+    pub fn of_crossing(
+        kind: CurveKind,
+        branch: Branch,
+        gamma: f64,
+        n: usize,
+        dt_s: f64,
+        c: &Crossing,
+    ) -> CurveRow {
+        CurveRow {
+            kind: kind.name(),
+            orbit: branch.name(),
+            gamma_kg_s: gamma,
+            pe: c.pe,
+            period_s: c.period_s,
+            multiplier_modulus: c.modulus,
+            multiplier_argument_rad: c.argument_rad,
+            pe_error: c.pe_error,
+            n: n as u32,
+            dt_s,
+            class: c.class,
+            maximum: None,
+            seed: c.seed.clone(),
+        }
+    }
+}
+
 /// Tolerance of the Hopf points' bracket in Pe.
 const HOPF_TOL: f64 = 1e-9;
 
@@ -168,7 +217,7 @@ pub fn points_at(
     };
     let range = format!("[{}, {}]", spec.pe_min, spec.pe_max);
     let in_range = |pe: f64| pe >= spec.pe_min && pe <= spec.pe_max;
-    let row = |class, orbit, pe, period_s, (m, a): (f64, f64), pe_error, maximum, seed| CurveRow {
+    let row = |class, orbit, pe, period_s, (m, a): (f64, f64), pe_error| CurveRow {
         kind: spec.kind.name(),
         orbit,
         gamma_kg_s: gamma,
@@ -180,8 +229,8 @@ pub fn points_at(
         n: n as u32,
         dt_s,
         class,
-        maximum,
-        seed,
+        maximum: None,
+        seed: None,
     };
     let (mut rows, mut notes) = (Vec::new(), Vec::new());
     let Some(branch) = spec.branch else {
@@ -195,8 +244,6 @@ pub fn points_at(
                         t,
                         (f64::NAN, f64::NAN),
                         0.5 * HOPF_TOL,
-                        None,
-                        None,
                     )),
                     (Some(pe), _) => notes.push(format!(
                         "γ = {gamma:e} kg/s, N {n}: no {} Hopf point for Pe in {range} (the first at Pe = {pe:.6})",
@@ -243,16 +290,7 @@ pub fn points_at(
     }
     if spec.kind == CurveKind::Fold {
         for f in run.folds.iter().filter(|f| in_range(f.pe)) {
-            rows.push(row(
-                branch.class(),
-                branch.name(),
-                f.pe,
-                f.period_s,
-                (f.multiplier_modulus, f.multiplier_argument_rad),
-                f.pe_error,
-                Some(f.maximum),
-                f.seed.clone(),
-            ));
+            rows.push(CurveRow::of_fold(branch, gamma, n, dt_s, f));
         }
     } else {
         for c in run.crossings.iter().filter(|c| in_range(c.pe)) {
@@ -264,16 +302,7 @@ pub fn points_at(
                 ));
             }
             if k == Some(spec.kind) {
-                rows.push(row(
-                    c.class,
-                    branch.name(),
-                    c.pe,
-                    c.period_s,
-                    (c.modulus, c.argument_rad),
-                    c.pe_error,
-                    None,
-                    c.seed.clone(),
-                ));
+                rows.push(CurveRow::of_crossing(spec.kind, branch, gamma, n, dt_s, c));
             }
         }
     }

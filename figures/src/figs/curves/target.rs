@@ -95,7 +95,9 @@ fn key(s: &CurveSpec, n: usize, dt_s: f64) -> String {
 /// or traced and cached.
 fn one(s: &CurveSpec, n: usize, dt_s: f64, force: bool) -> Result<Traced, FigError> {
     let k = key(s, n, dt_s);
-    let path = data_root().join("cache").join(format!("curves-{k}.parquet"));
+    let path = data_root()
+        .join("cache")
+        .join(format!("curves-{k}.parquet"));
     if !force {
         if let Ok((df, meta)) = crate::io::read_parquet(&path) {
             let ours = meta_get(&meta, "porodrop.cache_key") == Some(k.as_str());

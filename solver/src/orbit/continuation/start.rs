@@ -3,12 +3,12 @@
 //! known orbits (their secant as the first tangent).
 
 use super::march::{march, ArcStart};
-use super::tangent::unit;
+use super::tangent::{unit, unit_direction};
 use super::types::{BranchRun, ContinuationOptions, Known, Watch};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::orbit::period_map::FlowMap;
-use crate::orbit::shooting::{hss_origin, norm, state_at};
+use crate::orbit::shooting::{hss_origin, state_at};
 use crate::orbit::symmetry::Basis;
 use crate::orbit::Branch;
 use crate::params::Params;
@@ -181,15 +181,11 @@ pub fn continue_from(
         (b.period_s - a.period_s) / t_ref,
         b.pe - a.pe,
     );
-    let dist = (norm(&t.0).powi(2) + t.1 * t.1 + t.2 * t.2).sqrt();
-    if !(dist.is_finite() && dist > 0.0) {
+    let Some(dist) = unit_direction(&mut t) else {
         return Err(Error::Invalid(
             "continue_from: the two known orbits coincide".into(),
         ));
-    }
-    t.0.iter_mut().for_each(|v| *v /= dist);
-    t.1 /= dist;
-    t.2 /= dist;
+    };
     let mut n_phase = {
         let mut map = FlowMap::new(&model_b, ars443())?;
         let x = state_at(&basis, &xc, &yb);

@@ -93,3 +93,17 @@ pub(super) fn unit(v: &mut [f64]) {
     let s = norm(v);
     v.iter_mut().for_each(|a| *a /= s);
 }
+
+/// Scale the direction `(t_y, t_τ, t_Pe)` to unit length in the
+/// continuation's metric; its length before, or `None` (unchanged) where
+/// that is zero or not finite.
+pub(super) fn unit_direction(t: &mut (Vec<f64>, f64, f64)) -> Option<f64> {
+    let len = (norm(&t.0).powi(2) + t.1 * t.1 + t.2 * t.2).sqrt();
+    if !(len.is_finite() && len > 0.0) {
+        return None;
+    }
+    t.0.iter_mut().for_each(|v| *v /= len);
+    t.1 /= len;
+    t.2 /= len;
+    Some(len)
+}

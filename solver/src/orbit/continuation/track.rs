@@ -25,12 +25,12 @@
 
 use super::corrector::correct;
 use super::march::{march, ArcStart};
-use super::tangent::{exact_tangent, unit};
+use super::tangent::{exact_tangent, unit, unit_direction};
 use super::types::{BranchPoint, BranchRun, ContinuationOptions, Seed, Watch};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::orbit::period_map::FlowMap;
-use crate::orbit::shooting::{hss_origin, norm, state_at};
+use crate::orbit::shooting::{hss_origin, state_at};
 use crate::orbit::symmetry::Basis;
 use crate::orbit::{Branch, Orbit};
 use crate::params::Params;
@@ -92,15 +92,11 @@ pub fn track_event(
     let y0 = basis.w_coords(&d);
     let t_ref = seed.period_s;
     let mut t = seed.tangent.clone();
-    let len = (norm(&t.0).powi(2) + t.1 * t.1 + t.2 * t.2).sqrt();
-    if !(len.is_finite() && len > 0.0) {
+    if unit_direction(&mut t).is_none() {
         return Err(Error::Invalid(
             "track_event: the seed's tangent is zero".into(),
         ));
     }
-    t.0.iter_mut().for_each(|v| *v /= len);
-    t.1 /= len;
-    t.2 /= len;
     let n_phase = phase_vector(&model, &basis, &xc, &y0)?;
     let kind = branch.map_kind();
     let copts = &opts.continuation;
