@@ -153,15 +153,11 @@ pub(super) fn locate(
         argument_rad: arg,
         period_s: o.period_s,
         pe_error,
-        seed: Some(Seed {
+        seed: Some(Seed::at(
             pe,
-            x0: o.x0.clone(),
-            period_s: o.period_s,
-            tangent: (
-                tangent.0.to_vec(),
-                tangent.1 * t_ref / o.period_s,
-                tangent.2,
-            ),
-        }),
+            &o,
+            (tangent.0.to_vec(), tangent.1, tangent.2),
+            t_ref,
+        )),
     })
 }

@@ -174,11 +174,6 @@ fn root(base: &Params, set: &Setting, a: &End, b: &End, steps: usize) -> Result<
         multiplier_argument_rad: arg,
         evaluations,
         maximum: a.psi > 0.0,
-        seed: Some(Seed {
-            pe,
-            x0: orbit.x0.clone(),
-            period_s: orbit.period_s,
-            tangent: (v.0, v.1 * set.t_h / orbit.period_s, v.2),
-        }),
+        seed: Some(Seed::at(pe, &orbit, v, set.t_h)),
     })
 }

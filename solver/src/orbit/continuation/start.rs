@@ -3,16 +3,14 @@
 //! known orbits (their secant as the first tangent).
 
 use super::march::{march, ArcStart};
-use super::tangent::{unit, unit_direction};
+use super::tangent::{phase_vector, unit, unit_direction};
 use super::types::{BranchRun, ContinuationOptions, Known, Watch};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::orbit::period_map::FlowMap;
-use crate::orbit::shooting::{hss_origin, state_at};
+use crate::orbit::shooting::hss_origin;
 use crate::orbit::symmetry::Basis;
 use crate::orbit::Branch;
 use crate::params::Params;
-use crate::scheme::tableau::ars443;
 use crate::stability::{critical_pe, jacobian, Symmetry};
 
 /// The Hopf eigenvector of `class` at `model`: `(Re v, Im v, ω)` with
@@ -186,12 +184,7 @@ pub fn continue_from(
             "continue_from: the two known orbits coincide".into(),
         ));
     };
-    let mut n_phase = {
-        let mut map = FlowMap::new(&model_b, ars443())?;
-        let x = state_at(&basis, &xc, &yb);
-        basis.w_coords(&map.rhs(&x)?)
-    };
-    unit(&mut n_phase);
+    let n_phase = phase_vector(&model_b, &basis, &xc, &yb)?;
     let start = ArcStart {
         basis: &basis,
         psi0: t.2,
@@ -202,23 +195,16 @@ pub fn continue_from(
         ds: (0.25 * dist).min(opts.ds_max),
         first: None,
     };
-    let (points, crossings, folds, stop, unlocated) = march(
-        base,
+    Ok(BranchRun::without_hopf(
         branch,
-        start,
-        pe_min,
-        pe_max,
-        opts,
-        Watch::branch(stop_at_fold),
-    )?;
-    Ok(BranchRun {
-        branch,
-        pe_hopf: f64::NAN,
-        hopf_period_s: f64::NAN,
-        points,
-        crossings,
-        folds,
-        stop,
-        unlocated,
-    })
+        march(
+            base,
+            branch,
+            start,
+            pe_min,
+            pe_max,
+            opts,
+            Watch::branch(stop_at_fold),
+        )?,
+    ))
 }

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::linalg::{Dense, Lu};
 use crate::model::Model;
 use crate::orbit::period_map::FlowMap;
-use crate::orbit::shooting::{evaluate, norm, MapKind};
+use crate::orbit::shooting::{evaluate, norm, state_at, MapKind};
 use crate::orbit::symmetry::Basis;
 use crate::params::Params;
 use crate::scheme::tableau::ars443;
@@ -106,4 +106,19 @@ pub(super) fn unit_direction(t: &mut (Vec<f64>, f64, f64)) -> Option<f64> {
     t.1 /= len;
     t.2 /= len;
     Some(len)
+}
+
+/// The unit vector field at the state of coordinates `y` (the phase vector
+/// of a correction there).
+pub(super) fn phase_vector(
+    model: &Model,
+    basis: &Basis,
+    xc: &[f64],
+    y: &[f64],
+) -> Result<Vec<f64>> {
+    let mut map = FlowMap::new(model, ars443())?;
+    let x = state_at(basis, xc, y);
+    let mut f = basis.w_coords(&map.rhs(&x)?);
+    unit(&mut f);
+    Ok(f)
 }

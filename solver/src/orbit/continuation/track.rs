@@ -25,16 +25,14 @@
 
 use super::corrector::correct;
 use super::march::{march, ArcStart};
-use super::tangent::{exact_tangent, unit, unit_direction};
+use super::tangent::{exact_tangent, phase_vector, unit_direction};
 use super::types::{BranchPoint, BranchRun, ContinuationOptions, Seed, Watch};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::orbit::period_map::FlowMap;
-use crate::orbit::shooting::{hss_origin, state_at};
+use crate::orbit::shooting::hss_origin;
 use crate::orbit::symmetry::Basis;
 use crate::orbit::{Branch, Orbit};
 use crate::params::Params;
-use crate::scheme::tableau::ars443;
 use crate::stability::Symmetry;
 
 /// What is tracked.
@@ -191,24 +189,8 @@ pub fn track_event(
             }
         )));
     }
-    Ok(BranchRun {
+    Ok(BranchRun::without_hopf(
         branch,
-        pe_hopf: f64::NAN,
-        hopf_period_s: f64::NAN,
-        points,
-        crossings,
-        folds,
-        stop,
-        unlocated,
-    })
-}
-
-/// The unit vector field at the state of coordinates `y` (the phase vector
-/// of a correction there).
-fn phase_vector(model: &Model, basis: &Basis, xc: &[f64], y: &[f64]) -> Result<Vec<f64>> {
-    let mut map = FlowMap::new(model, ars443())?;
-    let x = state_at(basis, xc, y);
-    let mut f = basis.w_coords(&map.rhs(&x)?);
-    unit(&mut f);
-    Ok(f)
+        (points, crossings, folds, stop, unlocated),
+    ))
 }

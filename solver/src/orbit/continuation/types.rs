@@ -76,6 +76,20 @@ pub struct Crossing {
     pub seed: Option<Seed>,
 }
 
+impl Seed {
+    /// The seed at `orbit` (Pe `pe`) with the branch's unit tangent
+    /// `(t_y, t_τ, t_Pe)` in the metric with `τ = T / t_ref`, rescaled to the
+    /// orbit's own period.
+    pub(super) fn at(pe: f64, orbit: &Orbit, tangent: (Vec<f64>, f64, f64), t_ref: f64) -> Self {
+        Seed {
+            pe,
+            x0: orbit.x0.clone(),
+            period_s: orbit.period_s,
+            tangent: (tangent.0, tangent.1 * t_ref / orbit.period_s, tangent.2),
+        }
+    }
+}
+
 /// A located event of a branch (a crossing or a fold) as the start of its
 /// tracking to a neighbouring parameter ([`super::track_event`]): the orbit
 /// there and the branch's unit tangent there.
@@ -113,6 +127,32 @@ pub struct BranchRun {
     /// Multipliers seen leaving the unit circle between two points whose
     /// crossing could not be located, each with its bracket and the cause.
     pub unlocated: Vec<String>,
+}
+
+impl BranchRun {
+    /// A run that did not start from a Hopf point (`pe_hopf` and
+    /// `hopf_period_s` NaN) from what its march gave.
+    pub(super) fn without_hopf(
+        branch: Branch,
+        (points, crossings, folds, stop, unlocated): (
+            Vec<BranchPoint>,
+            Vec<Crossing>,
+            Vec<Fold>,
+            String,
+            Vec<String>,
+        ),
+    ) -> Self {
+        BranchRun {
+            branch,
+            pe_hopf: f64::NAN,
+            hopf_period_s: f64::NAN,
+            points,
+            crossings,
+            folds,
+            stop,
+            unlocated,
+        }
+    }
 }
 
 /// A known orbit to continue from: its Pe, state `[u (µm); c]` and period (s).
