@@ -344,3 +344,54 @@ fn a_tracked_torus_point_is_the_whole_branch_s() {
 fn a_tracked_first_fold_is_the_whole_branch_s() {
     tracked_agrees_with_whole("fold", "antisymmetric", true, 1e-9, 3.162277660168e-9);
 }
+
+/// A point refined where it is (`refine_point`: its seed carried from N 28,
+/// dt 0.1 s to N 32, dt 0.05 s, by interpolation, and the event followed at
+/// the same γ) against the same event on the whole branch continued from
+/// its Hopf point at N 32, dt 0.05 s: two locations of one root of the same
+/// discrete test function, so they agree to the sum of their error
+/// estimates (each the located root's). The refinement moved the event by
+/// more than those estimates: it did not return the coarse point.
+fn refined_agrees_with_whole(kind: &str, orbit: &str, first_fold: bool, g: f64, pe_max: f64) {
+    use figures::figs::curves::chain::refine_point;
+    let mut s = spec(kind, orbit, pe_max);
+    s.first_fold = first_fold;
+    let (coarse, nc) = points_at(&s, g, 28, 0.1);
+    let a = coarse
+        .first()
+        .unwrap_or_else(|| panic!("no {kind} at N 28: {nc:?}"));
+    let f = refine_point(&s, a, 32, 0.05).unwrap();
+    let (whole, nw) = points_at(&s, g, 32, 0.05);
+    let b = whole
+        .first()
+        .unwrap_or_else(|| panic!("no {kind} at N 32: {nw:?}"));
+    eprintln!(
+        "{kind} at γ {g}: N 28, dt 0.1 {:.8} ± {:.1e}; refined to N 32, dt 0.05 {:.8} ± {:.1e}; whole branch there {:.8} ± {:.1e}",
+        a.pe, a.pe_error, f.pe, f.pe_error, b.pe, b.pe_error
+    );
+    assert_eq!((f.n, f.class, f.maximum), (32, a.class, a.maximum));
+    assert!(
+        (f.pe - b.pe).abs() <= f.pe_error + b.pe_error,
+        "refined {} ± {}, whole branch {} ± {}",
+        f.pe,
+        f.pe_error,
+        b.pe,
+        b.pe_error
+    );
+    assert!(
+        (f.pe - a.pe).abs() > 10.0 * (f.pe_error + a.pe_error),
+        "{} vs {}",
+        f.pe,
+        a.pe
+    );
+}
+
+#[test]
+fn a_refined_torus_point_is_the_refined_whole_branch_s() {
+    refined_agrees_with_whole("torus", "symmetric", false, 1e-5, 7.0);
+}
+
+#[test]
+fn a_refined_first_fold_is_the_refined_whole_branch_s() {
+    refined_agrees_with_whole("fold", "antisymmetric", true, 1e-6, 13.0);
+}

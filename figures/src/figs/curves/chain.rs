@@ -22,7 +22,7 @@ use super::points::{
 };
 use crate::figs::common::FigError;
 use rayon::prelude::*;
-use solver::orbit::continuation::{track_event, TrackOptions, Tracked, CROSSING_TOL_PE};
+use solver::orbit::continuation::{track_event, Seed, TrackOptions, Tracked, CROSSING_TOL_PE};
 use solver::Params;
 
 /// Arclength `h` behind the predicted point the tracking march starts at
@@ -107,8 +107,7 @@ fn track_halving(
 /// Most halvings of a γ step ([`track_halving`]).
 const TRACK_HALVINGS: usize = 2;
 
-/// Track `row` (a point at another γ) to `gamma`: the located point, or why
-/// not.
+/// Track the piece's last point to `gamma`: the located point, or why not.
 fn track(
     spec: &CurveSpec,
     piece: &Piece,
@@ -117,8 +116,32 @@ fn track(
     dt_s: f64,
 ) -> Result<CurveRow, String> {
     let last = piece.rows.last().ok_or("empty piece")?;
-    let branch = spec.branch.ok_or("a Hopf curve is not tracked")?;
     let seed = last.seed.as_ref().ok_or("the point has no seed")?;
+    follow(
+        spec,
+        last,
+        seed,
+        gamma,
+        n,
+        dt_s,
+        piece.predicted_shift(gamma),
+    )
+}
+
+/// The event of `last` followed from `seed` (its orbit, at `last`'s γ and
+/// resolution or carried to `n` nodes) to `gamma` at `n` nodes and step
+/// `dt_s` (s), with the predicted Pe shift `shift`: the located point (same
+/// kind, class and fold orientation as `last`), or why not.
+fn follow(
+    spec: &CurveSpec,
+    last: &CurveRow,
+    seed: &Seed,
+    gamma: f64,
+    n: usize,
+    dt_s: f64,
+    shift: f64,
+) -> Result<CurveRow, String> {
+    let branch = spec.branch.ok_or("a Hopf curve is not tracked")?;
     let base = Params {
         gamma,
         n,
@@ -130,15 +153,7 @@ fn track(
         Tracked::Crossing(last.class)
     };
     let opts = track_options(dt_s);
-    let run = track_event(
-        &base,
-        branch,
-        seed,
-        piece.predicted_shift(gamma),
-        what,
-        &opts,
-    )
-    .map_err(|e| e.to_string())?;
+    let run = track_event(&base, branch, seed, shift, what, &opts).map_err(|e| e.to_string())?;
     if spec.kind == CurveKind::Fold {
         let f = &run.folds[0];
         if Some(f.maximum) != last.maximum {
@@ -166,6 +181,26 @@ fn track(
         }
         Ok(CurveRow::of_crossing(spec.kind, branch, gamma, n, dt_s, c))
     }
+}
+
+/// The point `row` at the refined resolution `(n, dt_s)`: its seed carried
+/// to `n` nodes (`Seed::resampled`, exact for a finer grid) and the event
+/// followed from there at the same γ, as a γ step is followed; the located
+/// point, or why not.
+pub fn refine_point(
+    spec: &CurveSpec,
+    row: &CurveRow,
+    n: usize,
+    dt_s: f64,
+) -> Result<CurveRow, String> {
+    let seed = row.seed.as_ref().ok_or("the point has no seed")?;
+    let to = Params {
+        gamma: row.gamma_kg_s,
+        n,
+        ..Params::default()
+    };
+    let seed = seed.resampled(&to).map_err(|e| e.to_string())?;
+    follow(spec, row, &seed, row.gamma_kg_s, n, dt_s, 0.0)
 }
 
 /// Every point of `spec`'s orbit curve over its γ grid (γ > 0, ascending)
@@ -303,17 +338,47 @@ pub fn trace(
     (r, m)
 }
 
-/// The curve's rows from its coarse trace and, with `--refine`, its refined
-/// one (each coarse row's `pe_error` the difference to its refined twin,
-/// [`refine_rows`]), sorted by γ then Pe; the notes of both.
-pub fn combine(
-    coarse: (Vec<CurveRow>, Vec<String>),
-    fine: Option<(Vec<CurveRow>, Vec<String>)>,
-) -> (Vec<CurveRow>, Vec<String>) {
-    let (mut rows, mut notes) = coarse;
-    if let Some((f, fnotes)) = fine {
-        notes.extend(fnotes);
-        refine_rows(&mut rows, &f, &mut notes);
+/// The refined resolution of a curve at `n` nodes and step `dt_s`:
+/// `(N + 16, dt / 2)`.
+pub fn refined(n: usize, dt_s: f64) -> (usize, f64) {
+    (n + 16, 0.5 * dt_s)
+}
+
+/// Every point of `spec`'s curve at its resolution ([`trace`]) and, with
+/// `refine`, each point's error estimate `pe_error = |Pe(N, dt) − Pe(N + 16,
+/// dt / 2)|`, on the current rayon pool; sorted by γ then Pe, and the notes.
+///
+/// An orbit event is refined where it is: [`refine_point`] follows it from
+/// its own seed to the refined resolution at the same γ, so each coarse
+/// point is paired with the refined point of the same event by
+/// construction, and the refined resolution pays for one short march a
+/// point, not for a curve of its own. (A point whose refinement fails keeps
+/// its located root's error, with a note.) Hopf points are cheap at any
+/// resolution: the refined grid is traced whole and each point paired with
+/// its twin of the same class ([`refine_rows`]).
+pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Vec<String>) {
+    let (mut rows, mut notes) = trace(spec, spec.n, spec.dt_s, whole_every);
+    if spec.refine {
+        let (n2, dt2) = refined(spec.n, spec.dt_s);
+        if spec.branch.is_none() {
+            let (fine, fnotes) = trace(spec, n2, dt2, whole_every);
+            notes.extend(fnotes);
+            refine_rows(&mut rows, &fine, &mut notes);
+        } else {
+            let fine: Vec<Result<CurveRow, String>> = rows
+                .par_iter()
+                .map(|r| refine_point(spec, r, n2, dt2))
+                .collect();
+            for (r, f) in rows.iter_mut().zip(fine) {
+                match f {
+                    Ok(f) => r.pe_error = (r.pe - f.pe).abs(),
+                    Err(e) => notes.push(format!(
+                        "γ = {:e} kg/s: the {} point at Pe {:.6} not refined to N {n2}, dt {dt2}: {e}; its error estimate is the located root's",
+                        r.gamma_kg_s, r.kind, r.pe
+                    )),
+                }
+            }
+        }
     }
     rows.sort_by(|a, b| {
         a.gamma_kg_s
@@ -323,15 +388,8 @@ pub fn combine(
     (rows, notes)
 }
 
-/// The refined resolution of a curve at `n` nodes and step `dt_s`:
-/// `(N + 16, dt / 2)`.
-pub fn refined(n: usize, dt_s: f64) -> (usize, f64) {
-    (n + 16, 0.5 * dt_s)
-}
-
-/// Every point of the curve and the notes ([`trace`], [`combine`]), over
-/// `spec.jobs` threads (with `--refine`, the refined trace beside the
-/// coarse one).
+/// Every point of the curve and the notes ([`refined_trace`]) over
+/// `spec.jobs` threads.
 pub fn curve_rows(
     spec: &CurveSpec,
     whole_every: usize,
@@ -340,16 +398,5 @@ pub fn curve_rows(
         .num_threads(spec.jobs)
         .build()
         .map_err(|e| FigError::Other(e.to_string()))?;
-    Ok(pool.install(|| {
-        if spec.refine {
-            let (n2, dt2) = refined(spec.n, spec.dt_s);
-            let (c, f) = rayon::join(
-                || trace(spec, spec.n, spec.dt_s, whole_every),
-                || trace(spec, n2, dt2, whole_every),
-            );
-            combine(c, Some(f))
-        } else {
-            combine(trace(spec, spec.n, spec.dt_s, whole_every), None)
-        }
-    }))
+    Ok(pool.install(|| refined_trace(spec, whole_every)))
 }

@@ -8,15 +8,16 @@
 //!   from its Hopf point, where it first turns back in Pe.
 //!
 //! Each orbit curve is traced in γ by tracking ([`super::chain`]) at
-//! `N` 32, dt 0.05 s and again at `N` 48, dt 0.025 s; a point's `pe_error`
-//! is the difference of the two. Each curve is cached as Parquet under
+//! `N` 32, dt 0.05 s, and each of its points is followed from its own orbit
+//! to `N` 48, dt 0.025 s at the same γ; a point's `pe_error` is the
+//! difference of the two. Each curve is cached as Parquet under
 //! `data/cache/curves-<key>.parquet`, keyed by [`crate::revision::key`] of
 //! its spec (which covers the source). Written: `data/curves/curves.parquet`
 //! (schema in `data/README.md`), `summary.json` (points per curve, the notes
 //! of the tracing, key numbers at γ 1e-5 kg/s), and the curves drawn over
 //! Fig. 3 and, where `cargo xtask attractors` has run, the attractor map.
 
-use super::chain::{combine, refined, trace};
+use super::chain::{refined, refined_trace};
 use super::draw::{plot_over_attractors, plot_over_fig3, ATTRACTORS_STEM, FIG3_STEM};
 use super::points::{curve_frame, CurveKind, CurveRow, CurveSpec};
 use super::read::frame_curves;
@@ -77,24 +78,33 @@ pub fn spec(kind: CurveKind, branch: Option<Branch>, cfg: &Fig3Config) -> CurveS
     }
 }
 
-/// A traced curve at one resolution: its rows, the notes of its tracing,
-/// and whether it came from the cache.
+/// A traced curve with its error estimates: its rows, the notes of its
+/// tracing, and whether it came from the cache.
 type Traced = (Vec<CurveRow>, Vec<String>, bool);
 
-/// The cache key of a curve's trace at `n` nodes and step `dt_s` (s).
-fn key(s: &CurveSpec, n: usize, dt_s: f64) -> String {
+/// The cache key of a curve (its spec, the refined resolution and the
+/// whole-branch spacing; [`crate::revision::key`] covers the source).
+fn key(s: &CurveSpec) -> String {
     let text = format!(
-        "{:?} {:?} {:?} {} {} {n} {dt_s} {} {WHOLE_EVERY}",
-        s.kind, s.branch, s.gammas, s.pe_min, s.pe_max, s.first_fold
+        "{:?} {:?} {:?} {} {} {} {} {:?} {} {WHOLE_EVERY}",
+        s.kind,
+        s.branch,
+        s.gammas,
+        s.pe_min,
+        s.pe_max,
+        s.n,
+        s.dt_s,
+        s.refine.then(|| refined(s.n, s.dt_s)),
+        s.first_fold
     );
-    crate::revision::key("porodrop curve trace v1", &[text.as_bytes()])
+    crate::revision::key("porodrop curve v2", &[text.as_bytes()])
 }
 
-/// One curve's trace at `n`, `dt_s`: from the cache (a file whose
-/// `porodrop.cache_key` is its key, its notes in `porodrop.curve_notes`),
-/// or traced and cached.
-fn one(s: &CurveSpec, n: usize, dt_s: f64, force: bool) -> Result<Traced, FigError> {
-    let k = key(s, n, dt_s);
+/// One curve with its error estimates ([`refined_trace`]): from the cache
+/// (a file whose `porodrop.cache_key` is its key, its notes in
+/// `porodrop.curve_notes`), or traced and cached.
+fn one(s: &CurveSpec, force: bool) -> Result<Traced, FigError> {
+    let k = key(s);
     let path = data_root()
         .join("cache")
         .join(format!("curves-{k}.parquet"));
@@ -108,7 +118,7 @@ fn one(s: &CurveSpec, n: usize, dt_s: f64, force: bool) -> Result<Traced, FigErr
             }
         }
     }
-    let (rows, notes) = trace(s, n, dt_s, WHOLE_EVERY);
+    let (rows, notes) = refined_trace(s, WHOLE_EVERY);
     let mut df = curve_frame(&rows)?;
     let meta = vec![
         ("porodrop.figure".to_string(), ID.to_string()),
@@ -135,32 +145,19 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         .num_threads(ctx.jobs)
         .build()
         .map_err(|e| FigError::Other(e.to_string()))?;
-    // Every curve at both resolutions, as independent tasks on one pool.
-    let (n2, dt2) = refined(N, DT_S);
-    let tasks: Vec<(usize, usize, f64)> = (0..specs.len())
-        .flat_map(|i| [(i, N, DT_S), (i, n2, dt2)])
-        .collect();
+    // Every curve as an independent task on one pool (its points are
+    // refined in parallel on the same pool).
     let t0 = Instant::now();
-    let traced: Vec<Result<Traced, FigError>> = pool.install(|| {
-        tasks
-            .par_iter()
-            .map(|&(i, n, dt)| one(&specs[i], n, dt, ctx.force))
-            .collect()
-    });
+    let traced: Vec<Result<Traced, FigError>> =
+        pool.install(|| specs.par_iter().map(|s| one(s, ctx.force)).collect());
     let wall = t0.elapsed().as_secs_f64();
-    let mut traced = traced.into_iter();
     let mut rows = Vec::new();
     let mut notes = BTreeMap::new();
     let mut runs = Vec::new();
     let mut counts = BTreeMap::new();
-    for s in &specs {
-        let (Some(c), Some(f)) = (traced.next(), traced.next()) else {
-            return Err(FigError::Other("curves: a trace is missing".into()));
-        };
-        let ((cr, cn, ch), (fr, fnotes, fh)) = (c?, f?);
-        runs.push((key(s, N, DT_S), ch));
-        runs.push((key(s, n2, dt2), fh));
-        let (r, n) = combine((cr, cn), Some((fr, fnotes)));
+    for (s, t) in specs.iter().zip(traced) {
+        let (r, n, hit) = t?;
+        runs.push((key(s), hit));
         let name = format!("{}_{}", s.kind.name(), s.branch.map_or("hss", |b| b.name()));
         counts.insert(name.clone(), r.len());
         if !n.is_empty() {

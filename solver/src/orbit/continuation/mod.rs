@@ -60,6 +60,7 @@ mod corrector;
 mod events;
 mod fold;
 mod march;
+mod resample;
 mod start;
 mod tangent;
 mod track;
