@@ -279,12 +279,25 @@ fn bad_input_is_refused_and_writes_nothing() {
     assert_eq!(s.gammas[4], 1e-4);
 }
 
+/// How far two locations of one event at step `dt` (s) may differ because
+/// each takes its steps per period, `round(T / dt)`, from its own
+/// predictor's period: by one step where `T / dt` is near a half-integer.
+/// ars443 is of order `p` = 3, so the truncation error of the event's Pe at
+/// `dt` is `E ≈ 2^p |Pe(dt) − Pe(dt / 2)| / (2^p − 1)`, and one step more or
+/// less (a relative change `dt / T` of the step) changes it by
+/// `p (dt / T) E`.
+fn one_step_jitter(pe_dt: f64, pe_half_dt: f64, period_s: f64, dt: f64) -> f64 {
+    3.0 * 8.0 * (pe_half_dt - pe_dt).abs() / 7.0 * dt / period_s
+}
+
 /// An event tracked from one γ to the next (`track_event`, from the event's
 /// orbit) against the same event located on the whole branch continued
 /// from its Hopf point at the new γ: two computations of one root of the
-/// discrete test function, so they agree to the sum of their error
-/// estimates (each the located root's: the crossing's bracket width, the
-/// fold's bracket spread plus Newton step).
+/// test function of the same discretisation, so they agree to the sum of
+/// their error estimates (each the located root's: the crossing's bracket
+/// width, the fold's bracket spread plus Newton step) plus the jitter of
+/// the steps per period ([`one_step_jitter`], from the event tracked at
+/// half the step too).
 fn tracked_agrees_with_whole(kind: &str, orbit: &str, first_fold: bool, g0: f64, g1: f64) {
     use figures::figs::curves::chain::track_options;
     use solver::orbit::continuation::{track_event, Tracked};
@@ -294,36 +307,40 @@ fn tracked_agrees_with_whole(kind: &str, orbit: &str, first_fold: bool, g0: f64,
     let a = r0
         .first()
         .unwrap_or_else(|| panic!("no {kind} at γ {g0}: {n0:?}"));
-    let what = if s.kind == CurveKind::Fold {
-        Tracked::Fold
-    } else {
-        Tracked::Crossing(a.class)
-    };
+    let seed = a.seed.as_ref().expect("a seed");
     let base = Params {
         gamma: g1,
         n: 32,
         ..Params::default()
     };
-    let run = track_event(
-        &base,
-        s.branch.unwrap(),
-        a.seed.as_ref().expect("a seed"),
-        0.0,
-        what,
-        &track_options(0.05),
-    )
-    .unwrap();
-    let (t_pe, t_err) = match what {
-        Tracked::Fold => (run.folds[0].pe, run.folds[0].pe_error),
-        Tracked::Crossing(_) => (run.crossings[0].pe, run.crossings[0].pe_error),
+    let tracked = |dt: f64| {
+        let run = track_event(&base, s.branch.unwrap(), seed, 0.0, &track_options(dt)).unwrap();
+        match seed.event {
+            Tracked::Fold { .. } => (
+                run.folds[0].pe,
+                run.folds[0].pe_error,
+                run.folds[0].period_s,
+            ),
+            Tracked::Crossing { .. } => (
+                run.crossings[0].pe,
+                run.crossings[0].pe_error,
+                run.crossings[0].period_s,
+            ),
+        }
     };
+    let (t_pe, t_err, period) = tracked(0.05);
+    let jitter = one_step_jitter(t_pe, tracked(0.025).0, period, 0.05);
     let (r1, n1) = points_at(&s, g1, 32, 0.05);
     let b = r1
         .first()
         .unwrap_or_else(|| panic!("no {kind} at γ {g1}: {n1:?}"));
+    eprintln!(
+        "{kind} at γ {g1}: tracked {t_pe:.10} ± {t_err:.1e}, whole branch {:.10} ± {:.1e}, step jitter {jitter:.1e}",
+        b.pe, b.pe_error
+    );
     assert!(
-        (t_pe - b.pe).abs() <= t_err + b.pe_error,
-        "{kind} at γ {g1}: tracked {t_pe} ± {t_err}, whole branch {} ± {}",
+        (t_pe - b.pe).abs() <= t_err + b.pe_error + jitter,
+        "{kind} at γ {g1}: tracked {t_pe} ± {t_err}, whole branch {} ± {}, step jitter {jitter}",
         b.pe,
         b.pe_error
     );
@@ -394,4 +411,13 @@ fn a_refined_torus_point_is_the_refined_whole_branch_s() {
 #[test]
 fn a_refined_first_fold_is_the_refined_whole_branch_s() {
     refined_agrees_with_whole("fold", "antisymmetric", true, 1e-6, 13.0);
+}
+
+/// The first fold tracked from γ 1e-6 to 3.16e-6, where it moves by 0.07 in
+/// Pe and the point `A` behind the old fold lies past the new one (the test
+/// function's sign there is a falling branch before a maximum): the march
+/// goes back along the tangent and finds the same fold as the whole branch.
+#[test]
+fn a_first_fold_passed_by_its_start_is_tracked_back() {
+    tracked_agrees_with_whole("fold", "antisymmetric", true, 1e-6, 3.162277660168e-6);
 }

@@ -2,8 +2,8 @@
 //! the first γ of the grid that has any ([`points_at`]), each then tracked
 //! to the next γ by `solver::orbit::continuation::track_event` (from the
 //! event's orbit, a short march along the branch watching only that
-//! event), with the Pe shift predicted by a secant in ln γ through the
-//! piece's last two points.
+//! event), with the Pe shift and the orbit (state and period) predicted by
+//! a secant in ln γ through the piece's last two points.
 //!
 //! A piece ends where tracking fails (no such event within the march, an
 //! event of another kind, or a fold of the other orientation: the march met
@@ -22,7 +22,7 @@ use super::points::{
 };
 use crate::figs::common::FigError;
 use rayon::prelude::*;
-use solver::orbit::continuation::{track_event, Seed, TrackOptions, Tracked, CROSSING_TOL_PE};
+use solver::orbit::continuation::{track_event, Seed, TrackOptions, CROSSING_TOL_PE};
 use solver::Params;
 
 /// Arclength `h` behind the predicted point the tracking march starts at
@@ -55,15 +55,50 @@ struct Piece {
 }
 
 impl Piece {
-    /// The Pe shift to `gamma` predicted by the secant in ln γ through the
-    /// last two points (0 with one point).
-    fn predicted_shift(&self, gamma: f64) -> f64 {
+    /// The secant fraction `(ln γ − ln γ_b) / (ln γ_b − ln γ_a)` to `gamma`
+    /// through the last two points `a`, `b` (`None` with one point).
+    fn secant(&self, gamma: f64) -> Option<f64> {
         match self.rows.as_slice() {
             [.., a, b] if a.gamma_kg_s > 0.0 => {
                 let (la, lb) = (a.gamma_kg_s.ln(), b.gamma_kg_s.ln());
-                (b.pe - a.pe) * (gamma.ln() - lb) / (lb - la)
+                Some((gamma.ln() - lb) / (lb - la))
             }
+            _ => None,
+        }
+    }
+
+    /// The Pe shift to `gamma` predicted by the secant in ln γ through the
+    /// last two points (0 with one point).
+    fn predicted_shift(&self, gamma: f64) -> f64 {
+        match (self.secant(gamma), self.rows.as_slice()) {
+            (Some(r), [.., a, b]) => r * (b.pe - a.pe),
             _ => 0.0,
+        }
+    }
+
+    /// The seed the tracking to `gamma` starts from: the last point's, with
+    /// its orbit (state and period) extrapolated by the same secant in ln γ
+    /// where the point before it has a seed too (same N; the two orbits'
+    /// phases agree, each tracked point's phase condition being relative to
+    /// the seed it came from). Pe is the last point's: its shift is
+    /// [`Self::predicted_shift`].
+    fn predicted_seed(&self, gamma: f64) -> Option<Seed> {
+        let b = self.rows.last()?.seed.as_ref()?;
+        let (Some(r), [.., a, _]) = (self.secant(gamma), self.rows.as_slice()) else {
+            return Some(b.clone());
+        };
+        match a.seed.as_ref() {
+            Some(a) if a.x0.len() == b.x0.len() => Some(Seed {
+                x0: b
+                    .x0
+                    .iter()
+                    .zip(&a.x0)
+                    .map(|(q, p)| q + r * (q - p))
+                    .collect(),
+                period_s: b.period_s + r * (b.period_s - a.period_s),
+                ..b.clone()
+            }),
+            _ => Some(b.clone()),
         }
     }
 }
@@ -115,26 +150,16 @@ fn track(
     n: usize,
     dt_s: f64,
 ) -> Result<CurveRow, String> {
-    let last = piece.rows.last().ok_or("empty piece")?;
-    let seed = last.seed.as_ref().ok_or("the point has no seed")?;
-    follow(
-        spec,
-        last,
-        seed,
-        gamma,
-        n,
-        dt_s,
-        piece.predicted_shift(gamma),
-    )
+    let seed = piece.predicted_seed(gamma).ok_or("the point has no seed")?;
+    follow(spec, &seed, gamma, n, dt_s, piece.predicted_shift(gamma))
 }
 
-/// The event of `last` followed from `seed` (its orbit, at `last`'s γ and
-/// resolution or carried to `n` nodes) to `gamma` at `n` nodes and step
-/// `dt_s` (s), with the predicted Pe shift `shift`: the located point (same
-/// kind, class and fold orientation as `last`), or why not.
+/// The event of `seed` (its orbit, at another γ or carried to `n` nodes)
+/// followed to `gamma` at `n` nodes and step `dt_s` (s), with the predicted
+/// Pe shift `shift`: the located point (the same kind of event, and for a
+/// fold the same orientation, `track_event`), or why not.
 fn follow(
     spec: &CurveSpec,
-    last: &CurveRow,
     seed: &Seed,
     gamma: f64,
     n: usize,
@@ -147,22 +172,10 @@ fn follow(
         n,
         ..Params::default()
     };
-    let what = if spec.kind == CurveKind::Fold {
-        Tracked::Fold
-    } else {
-        Tracked::Crossing(last.class)
-    };
     let opts = track_options(dt_s);
-    let run = track_event(&base, branch, seed, shift, what, &opts).map_err(|e| e.to_string())?;
+    let run = track_event(&base, branch, seed, shift, &opts).map_err(|e| e.to_string())?;
     if spec.kind == CurveKind::Fold {
-        let f = &run.folds[0];
-        if Some(f.maximum) != last.maximum {
-            return Err(format!(
-                "the first fold met (Pe {:.6}) turns the other way: a neighbouring turn of the branch",
-                f.pe
-            ));
-        }
-        Ok(CurveRow::of_fold(branch, gamma, n, dt_s, f))
+        Ok(CurveRow::of_fold(branch, gamma, n, dt_s, &run.folds[0]))
     } else {
         let c = &run.crossings[0];
         if c.pe_error > CROSSING_TOL_PE {
@@ -200,7 +213,7 @@ pub fn refine_point(
         ..Params::default()
     };
     let seed = seed.resampled(&to).map_err(|e| e.to_string())?;
-    follow(spec, row, &seed, row.gamma_kg_s, n, dt_s, 0.0)
+    follow(spec, &seed, row.gamma_kg_s, n, dt_s, 0.0)
 }
 
 /// Every point of `spec`'s orbit curve over its γ grid (γ > 0, ascending)
@@ -352,8 +365,10 @@ pub fn refined(n: usize, dt_s: f64) -> (usize, f64) {
 /// its own seed to the refined resolution at the same γ, so each coarse
 /// point is paired with the refined point of the same event by
 /// construction, and the refined resolution pays for one short march a
-/// point, not for a curve of its own. (A point whose refinement fails keeps
-/// its located root's error, with a note.) Hopf points are cheap at any
+/// point, not for a curve of its own. A point whose refinement fails (no
+/// such event within the march: it moved by more than the march covers, or
+/// is not there at the finer resolution) has no error estimate: its
+/// `pe_error` is NaN, with a note. Hopf points are cheap at any
 /// resolution: the refined grid is traced whole and each point paired with
 /// its twin of the same class ([`refine_rows`]).
 pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Vec<String>) {
@@ -372,10 +387,13 @@ pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Ve
             for (r, f) in rows.iter_mut().zip(fine) {
                 match f {
                     Ok(f) => r.pe_error = (r.pe - f.pe).abs(),
-                    Err(e) => notes.push(format!(
-                        "γ = {:e} kg/s: the {} point at Pe {:.6} not refined to N {n2}, dt {dt2}: {e}; its error estimate is the located root's",
-                        r.gamma_kg_s, r.kind, r.pe
-                    )),
+                    Err(e) => {
+                        notes.push(format!(
+                            "γ = {:e} kg/s: the {} point at Pe {:.6} not refined to N {n2}, dt {dt2}: {e}; its error is unknown (NaN)",
+                            r.gamma_kg_s, r.kind, r.pe
+                        ));
+                        r.pe_error = f64::NAN;
+                    }
                 }
             }
         }

@@ -327,8 +327,9 @@ pub fn points_at(
 
 /// The refined error estimate: each coarse row's `pe_error` becomes
 /// `|pe(N, dt) - pe(N + 16, dt / 2)|` with the refined row of the same
-/// γ, kind, branch, class (and fold orientation) nearest in Pe; a row without one keeps its own
-/// estimate, with a note.
+/// γ, kind, branch, class (and fold orientation) nearest in Pe (used for
+/// Hopf points, one per class and γ); a row without one has no error
+/// estimate (NaN), with a note.
 pub fn refine_rows(coarse: &mut [CurveRow], fine: &[CurveRow], notes: &mut Vec<String>) {
     for r in coarse.iter_mut() {
         let twin = fine
@@ -343,14 +344,17 @@ pub fn refine_rows(coarse: &mut [CurveRow], fine: &[CurveRow], notes: &mut Vec<S
             .min_by(|a, b| (a.pe - r.pe).abs().total_cmp(&(b.pe - r.pe).abs()));
         match twin {
             Some(f) => r.pe_error = (r.pe - f.pe).abs(),
-            None => notes.push(format!(
-                "γ = {:e} kg/s: the {} point at Pe {:.6} has no counterpart at N {}, dt {}: its error estimate is the located root's",
-                r.gamma_kg_s,
-                r.kind,
-                r.pe,
-                r.n + 16,
-                0.5 * r.dt_s
-            )),
+            None => {
+                notes.push(format!(
+                    "γ = {:e} kg/s: the {} point at Pe {:.6} has no counterpart at N {}, dt {}: its error is unknown (NaN)",
+                    r.gamma_kg_s,
+                    r.kind,
+                    r.pe,
+                    r.n + 16,
+                    0.5 * r.dt_s
+                ));
+                r.pe_error = f64::NAN;
+            }
         }
     }
 }

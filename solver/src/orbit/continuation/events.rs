@@ -2,7 +2,7 @@
 //! (counted per class, located by an Illinois bracket in Pe). Folds, where the
 //! branch turns back in Pe, are located in `fold`.
 
-use super::types::{BranchPoint, Crossing, Seed};
+use super::types::{BranchPoint, Crossing, Seed, Tracked};
 use crate::error::Result;
 use crate::model::Model;
 use crate::orbit::floquet::Multiplier;
@@ -28,7 +28,7 @@ pub(super) fn unstable_counts(o: &Orbit) -> [usize; 2] {
 
 /// The non-trivial multiplier of `class` that is `k`-th largest in modulus
 /// (0: the leading one).
-fn ranked(o: &Orbit, class: Symmetry, k: usize) -> Option<&Multiplier> {
+pub(super) fn ranked(o: &Orbit, class: Symmetry, k: usize) -> Option<&Multiplier> {
     let mut m: Vec<&Multiplier> = o
         .floquet
         .multipliers
@@ -78,7 +78,8 @@ pub(super) fn locate(
     // class, `k` the count outside the unit circle at both ends (the
     // leading one where none is outside at either).
     let ci = (class == Symmetry::Antisymmetric) as usize;
-    let k = unstable_counts(&a.orbit)[ci].min(unstable_counts(b)[ci]);
+    let (na, nb) = (unstable_counts(&a.orbit)[ci], unstable_counts(b)[ci]);
+    let k = na.min(nb);
     let g = |o: &Orbit| ranked(o, class, k).map_or(-1.0, |m| m.modulus - 1.0);
     let (ga, gb) = (g(&a.orbit), g(b));
     let interp = |pe: f64| {
@@ -154,6 +155,11 @@ pub(super) fn locate(
         period_s: o.period_s,
         pe_error,
         seed: Some(Seed::at(
+            Tracked::Crossing {
+                class,
+                rank: k,
+                gaining: nb > na,
+            },
             pe,
             &o,
             (tangent.0.to_vec(), tangent.1, tangent.2),

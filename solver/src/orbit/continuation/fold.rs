@@ -9,7 +9,7 @@
 
 use super::corrector::{correct, Jac};
 use super::tangent::exact_tangent;
-use super::types::{Fold, Seed};
+use super::types::{Fold, Seed, Tracked};
 use crate::error::Result;
 use crate::model::Model;
 use crate::orbit::shooting::{norm, steps_for, ShootingOptions};
@@ -174,6 +174,14 @@ fn root(base: &Params, set: &Setting, a: &End, b: &End, steps: usize) -> Result<
         multiplier_argument_rad: arg,
         evaluations,
         maximum: a.psi > 0.0,
-        seed: Some(Seed::at(pe, &orbit, v, set.t_h)),
+        seed: Some(Seed::at(
+            Tracked::Fold {
+                maximum: a.psi > 0.0,
+            },
+            pe,
+            &orbit,
+            v,
+            set.t_h,
+        )),
     })
 }

@@ -71,5 +71,7 @@ pub use fold::{real_multiplier_nearest_one, FOLD_S_TOL};
 pub use start::{
     continue_branch, continue_branch_until, continue_branch_watching, continue_from, hopf_mode,
 };
-pub use track::{track_event, TrackOptions, Tracked};
-pub use types::{BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known, Seed, Watch};
+pub use track::{track_event, TrackOptions};
+pub use types::{
+    BranchPoint, BranchRun, ContinuationOptions, Crossing, Fold, Known, Seed, Tracked, Watch,
+};

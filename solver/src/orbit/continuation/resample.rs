@@ -58,6 +58,7 @@ impl Seed {
         let x0 = fields(&self.x0);
         let t_y = b_onto.w_coords(&fields(&b_from.from_w(&self.tangent.0)));
         Ok(Seed {
+            event: self.event,
             pe: self.pe,
             x0,
             period_s: self.period_s,
@@ -69,6 +70,7 @@ impl Seed {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::orbit::continuation::Tracked;
 
     /// A seed taken to more nodes and back is the same seed: the finer
     /// grid's interpolant of a degree-`N − 1` polynomial is exact, and so is
@@ -88,6 +90,7 @@ mod tests {
         x0.extend(x.iter().map(|&s| 1.0 + 0.1 * (3.0 * s / l).cos()));
         let t_y: Vec<f64> = (0..basis.w_dim()).map(|i| (i as f64).sin()).collect();
         let seed = Seed {
+            event: Tracked::Fold { maximum: true },
             pe: 6.0,
             x0,
             period_s: 90.0,
@@ -134,6 +137,7 @@ mod tests {
     #[test]
     fn a_state_of_odd_length_is_refused() {
         let seed = Seed {
+            event: Tracked::Fold { maximum: true },
             pe: 6.0,
             x0: vec![0.0; 33],
             period_s: 90.0,

@@ -9,7 +9,9 @@
 //! corrected at the new γ onto the branch with the pseudo-arclength
 //! condition `tᵀ(z − z₀) = −h`: a branch point `A` behind the event by about
 //! `h` in the arclength. From `A` the branch is marched forward along `t`
-//! by the shared predictor–corrector ([`super::march`]), first step `h`,
+//! by the shared predictor–corrector ([`super::march`]), first step `h`
+//! (for a fold, back along `−t` where the test function's sign at `A` shows
+//! that `A` lies past the fold: a maximum of Pe is approached rising),
 //! watching only what is tracked (the fold's test function `ψ = t_Pe`, or
 //! the unstable count of the class), and stops at the first such event,
 //! which is located as on a whole branch (the root of `ψ`, or the Illinois
@@ -18,15 +20,17 @@
 //! saves is the branch from the Hopf point to the event.
 //!
 //! An event that is not met within `max_points` steps, or within `pe_window`
-//! of `z₀`'s Pe, is an error: the event has moved by more than the march
+//! of `z₀`'s Pe, or a fold of the other orientation met first (a
+//! neighbouring turn of a snaking branch), is an error: the event has moved by more than the march
 //! covers, or has ended between the two values of γ (a codimension-two
 //! point: two folds meeting in a cusp, a crossing meeting a fold). The
 //! caller decides, by a whole branch at that γ.
 
 use super::corrector::correct;
+use super::events::ranked;
 use super::march::{march, ArcStart};
 use super::tangent::{exact_tangent, phase_vector, unit_direction};
-use super::types::{BranchPoint, BranchRun, ContinuationOptions, Seed, Watch};
+use super::types::{BranchPoint, BranchRun, ContinuationOptions, Seed, Tracked, Watch};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::orbit::shooting::hss_origin;
@@ -34,15 +38,6 @@ use crate::orbit::symmetry::Basis;
 use crate::orbit::{Branch, Orbit};
 use crate::params::Params;
 use crate::stability::Symmetry;
-
-/// What is tracked.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Tracked {
-    /// A fold (the root of `ψ = t_Pe`).
-    Fold,
-    /// A crossing of the unit circle by a multiplier of the class.
-    Crossing(Symmetry),
-}
 
 /// How far a tracking marches.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,18 +52,19 @@ pub struct TrackOptions {
     pub pe_window: f64,
 }
 
-/// Track the event `what` of `branch` from `seed` (located at another γ,
-/// same `N`) to `base`'s γ (its `pe` is ignored), with the predicted Pe
-/// shift `pe_shift` (module docs). The run's `crossings` or `folds` hold
-/// the event (with its own seed for the next γ); `pe_hopf` is NaN.
+/// Track the event of `branch` that `seed` is of ([`Seed::event`],
+/// located at another γ, same `N`) to `base`'s γ (its `pe` is ignored),
+/// with the predicted Pe shift `pe_shift` (module docs). The run's
+/// `crossings` or `folds` hold the event (with its own seed for the next
+/// γ); `pe_hopf` is NaN.
 pub fn track_event(
     base: &Params,
     branch: Branch,
     seed: &Seed,
     pe_shift: f64,
-    what: Tracked,
     opts: &TrackOptions,
 ) -> Result<BranchRun> {
+    let what = seed.event;
     let pe0 = seed.pe + pe_shift;
     let model = Model::new(Params {
         pe: pe0,
@@ -123,7 +119,7 @@ pub fn track_event(
             base.gamma
         ))
     })?;
-    let psi0 =
+    let mut psi0 =
         exact_tangent(base, &basis, t_ref, &a, (&t.0, t.1, t.2), kind).map_or(t.2, |e| e.v.2);
     let model_a = Model::new(Params {
         pe: a.pe,
@@ -132,6 +128,24 @@ pub fn track_event(
     let n_a = phase_vector(&model_a, &basis, &xc, &a.y)?;
     let (ya, tau_a, pe_a, jac) = (a.y.clone(), a.tau, a.pe, a.jac);
     let orbit = Orbit::from_shot(&model_a, &basis, branch, a.shot, "ars443")?;
+    // Which side of the event `A` lies on, by the sign of the event's test
+    // function there: before a maximum of Pe the branch rises (ψ > 0 along
+    // the travel), before a minimum it falls; before a multiplier leaves
+    // the circle it is inside. Where `A` shows the sign of after, it lies
+    // past the event on the new γ's branch (the event moved against the
+    // prediction), and the march goes back along `−t`.
+    let past = match what {
+        Tracked::Fold { maximum } => (psi0 > 0.0) != maximum,
+        Tracked::Crossing {
+            class,
+            rank,
+            gaining,
+        } => ranked(&orbit, class, rank).is_some_and(|m| (m.modulus > 1.0) == gaining),
+    };
+    if past {
+        t.0.iter_mut().for_each(|v| *v = -*v);
+        (t.1, t.2, psi0) = (-t.1, -t.2, -psi0);
+    }
     let start = ArcStart {
         basis: &basis,
         psi0,
@@ -150,13 +164,13 @@ pub fn track_event(
         )),
     };
     let watch = match what {
-        Tracked::Fold => Watch {
+        Tracked::Fold { .. } => Watch {
             classes: [false, false],
             folds: true,
             stop_at_fold: true,
             stop_at_crossing: false,
         },
-        Tracked::Crossing(c) => Watch {
+        Tracked::Crossing { class: c, .. } => Watch {
             classes: [c == Symmetry::Symmetric, c == Symmetry::Antisymmetric],
             folds: false,
             stop_at_fold: false,
@@ -173,8 +187,8 @@ pub fn track_event(
         watch,
     )?;
     let found = match what {
-        Tracked::Fold => !folds.is_empty(),
-        Tracked::Crossing(_) => !crossings.is_empty(),
+        Tracked::Fold { .. } => !folds.is_empty(),
+        Tracked::Crossing { .. } => !crossings.is_empty(),
     };
     if !found {
         return Err(Error::Invalid(format!(
@@ -188,6 +202,14 @@ pub fn track_event(
                 format!("; {}", unlocated.join("; "))
             }
         )));
+    }
+    if let (Tracked::Fold { maximum }, Some(f)) = (what, folds.first()) {
+        if f.maximum != maximum {
+            return Err(Error::Invalid(format!(
+                "track_event: the first fold met (Pe {:.6}) turns the other way: a neighbouring turn of the branch",
+                f.pe
+            )));
+        }
     }
     Ok(BranchRun::without_hopf(
         branch,

@@ -77,11 +77,18 @@ pub struct Crossing {
 }
 
 impl Seed {
-    /// The seed at `orbit` (Pe `pe`) with the branch's unit tangent
-    /// `(t_y, t_τ, t_Pe)` in the metric with `τ = T / t_ref`, rescaled to the
-    /// orbit's own period.
-    pub(super) fn at(pe: f64, orbit: &Orbit, tangent: (Vec<f64>, f64, f64), t_ref: f64) -> Self {
+    /// The seed of `event` at `orbit` (Pe `pe`) with the branch's unit
+    /// tangent `(t_y, t_τ, t_Pe)` in the metric with `τ = T / t_ref`,
+    /// rescaled to the orbit's own period.
+    pub(super) fn at(
+        event: Tracked,
+        pe: f64,
+        orbit: &Orbit,
+        tangent: (Vec<f64>, f64, f64),
+        t_ref: f64,
+    ) -> Self {
         Seed {
+            event,
             pe,
             x0: orbit.x0.clone(),
             period_s: orbit.period_s,
@@ -90,11 +97,37 @@ impl Seed {
     }
 }
 
+/// Which event a [`Seed`] is of, with what its test function does along
+/// the seed's tangent: so that a tracking start can tell on which side of
+/// the event it lies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tracked {
+    /// A fold (the root of `ψ = t_Pe`).
+    Fold {
+        /// Whether Pe is a local maximum there ([`Fold::maximum`]): `ψ`
+        /// falls through zero along the tangent (positive before).
+        maximum: bool,
+    },
+    /// A crossing of the unit circle by a multiplier of `class`.
+    Crossing {
+        /// Class of the crossing multiplier.
+        class: Symmetry,
+        /// Multipliers of the class outside the circle on both sides: the
+        /// crossing one is ranked `rank + 1` in modulus.
+        rank: usize,
+        /// Whether it leaves the circle along the tangent (`|μ| − 1`
+        /// negative before).
+        gaining: bool,
+    },
+}
+
 /// A located event of a branch (a crossing or a fold) as the start of its
 /// tracking to a neighbouring parameter ([`super::track_event`]): the orbit
 /// there and the branch's unit tangent there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Seed {
+    /// The event, and its test function's direction along `tangent`.
+    pub event: Tracked,
     /// Péclet number.
     pub pe: f64,
     /// State on the orbit `[u (µm); c]`.
