@@ -91,8 +91,11 @@ struct TargetOpts {
     /// Print cache decisions and every file written.
     #[arg(short, long)]
     verbose: bool,
-    /// fig3 only: run one share `I/N` of the sweep (`0 <= I < N`); with `N`
-    /// alone, `I` is read from `SLURM_ARRAY_TASK_ID`.
+    /// fig3, attractors and curves: run one share `I/N` of the target's jobs
+    /// (`0 <= I < N`; with `N` alone, `I` is read from `SLURM_ARRAY_TASK_ID`).
+    /// fig3 writes a shard file (merged by `--merge N`); attractors and
+    /// curves compute their share into the cache, and a plain run then
+    /// writes the target from it.
     #[arg(long, value_name = "I/N")]
     shard: Option<String>,
     /// fig3 only: merge the `N` shard files into the full result.
@@ -224,10 +227,30 @@ pub fn main() -> ExitCode {
         Command::Orbit(a) => crate::orbit_cmd::orbit_cmd(a),
         Command::Continue(a) => crate::orbit_cmd::continue_cmd(a),
         Command::Curve(a) => crate::curve_cmd::curve_cmd(a),
+        Command::Figure { id, opts }
+            if opts.shard.is_some()
+                && (id == crate::figs::attractors::ID || id == crate::figs::curves::target::ID) =>
+        {
+            if opts.merge.is_some() {
+                Err(FigError::Other(format!(
+                    "--merge applies to fig3 only; `{id}` is assembled from the cache by a plain run"
+                )))
+            } else {
+                crate::figs::shard::Shard::parse(opts.shard.as_deref().unwrap_or_default())
+                    .and_then(|s| {
+                        with_root(opts.root.as_deref())?;
+                        let ctx = crate::figs::common::Ctx {
+                            shard: Some(s),
+                            ..opts.ctx()
+                        };
+                        crate::targets::run_target(&id, &ctx)
+                    })
+            }
+        }
         Command::Figure { id, opts } if opts.shard.is_some() || opts.merge.is_some() => {
             if id != crate::figs::fig3::ID {
                 Err(FigError::Other(format!(
-                    "--shard / --merge apply to fig3 only, not `{id}`"
+                    "--shard applies to fig3, attractors and curves, --merge to fig3 only, not `{id}`"
                 )))
             } else {
                 with_root(opts.root.as_deref()).and_then(|()| {

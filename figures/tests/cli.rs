@@ -322,3 +322,27 @@ fn orbit_reaches_a_moving_orbit_the_hss_does_not_attract_to() {
         "{v}"
     );
 }
+
+/// `--shard` names the targets it applies to and refuses an index out of
+/// range; `--merge` is fig3's alone (the cached targets are assembled from
+/// the cache by a plain run). Each refusal is one line and exit code 2,
+/// before any computation.
+#[test]
+fn shards_are_refused_where_they_do_not_apply() {
+    for (args, expected) in [
+        (
+            &["figure", "fig1", "--shard", "0/2"][..],
+            "--shard applies to fig3, attractors and curves",
+        ),
+        (
+            &["figure", "curves", "--shard", "2/2"][..],
+            "--shard 2/2: need 0 <= I < N, got I = 2, N = 2",
+        ),
+        (
+            &["figure", "attractors", "--shard", "0/2", "--merge", "2"][..],
+            "--merge applies to fig3 only",
+        ),
+    ] {
+        fails_with_line(&run(args), expected);
+    }
+}

@@ -179,11 +179,32 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         .num_threads(ctx.jobs)
         .build()
         .map_err(|e| FigError::Other(e.to_string()))?;
+    // Every row job, or this share's (`figs::shard`).
+    let jobs: Vec<(f64, Branch)> = jobs
+        .into_iter()
+        .enumerate()
+        .filter(|&(j, _)| ctx.shard.is_none_or(|sh| sh.takes(j)))
+        .map(|(_, jb)| jb)
+        .collect();
     let done: Vec<Result<(RowRun, String, bool), FigError>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(g, b)| row_job(&cache, g, b, &row_cells(g), &cfg.orbit, ctx.force))
             .collect()
     });
+    if let Some(sh) = ctx.shard {
+        let mut runs = Vec::new();
+        for r in done {
+            let (_, key, hit) = r?;
+            runs.push((key, hit));
+        }
+        return Ok(super::shard::share_outcome(
+            ID,
+            sh,
+            runs,
+            2 * gammas.len(),
+            "row jobs",
+        ));
+    }
     let mut runs = Vec::new();
     let mut by_job: BTreeMap<(usize, bool), RowRun> = BTreeMap::new();
     for (r, (g, b)) in done.into_iter().zip(&jobs) {

@@ -22,6 +22,9 @@ pub struct Ctx {
     pub jobs: usize,
     /// Print cache decisions and files written.
     pub verbose: bool,
+    /// Only this share of the target's jobs, computed into the cache
+    /// (targets with cached jobs; [`super::shard`]).
+    pub shard: Option<super::shard::Shard>,
 }
 
 impl Ctx {
@@ -32,6 +35,7 @@ impl Ctx {
             force,
             jobs: jobs.max(1),
             verbose,
+            shard: None,
         }
     }
 }

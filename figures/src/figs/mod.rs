@@ -21,6 +21,7 @@ pub mod frames;
 pub mod paths;
 pub mod report;
 pub mod sensitivity;
+pub mod shard;
 pub mod transition;
 
 /// A figure target of the registry.

@@ -146,10 +146,30 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         .build()
         .map_err(|e| FigError::Other(e.to_string()))?;
     // Every curve as an independent task on one pool (its points are
-    // refined in parallel on the same pool).
+    // refined in parallel on the same pool), or this share's curves
+    // (`figs::shard`).
+    let specs: Vec<CurveSpec> = specs
+        .into_iter()
+        .enumerate()
+        .filter(|&(j, _)| ctx.shard.is_none_or(|sh| sh.takes(j)))
+        .map(|(_, s)| s)
+        .collect();
     let t0 = Instant::now();
     let traced: Vec<Result<Traced, FigError>> =
         pool.install(|| specs.par_iter().map(|s| one(s, ctx.force)).collect());
+    if let Some(sh) = ctx.shard {
+        let mut runs = Vec::new();
+        for (s, t) in specs.iter().zip(traced) {
+            runs.push((key(s), t?.2));
+        }
+        return Ok(crate::figs::shard::share_outcome(
+            ID,
+            sh,
+            runs,
+            CURVES.len(),
+            "curves",
+        ));
+    }
     let wall = t0.elapsed().as_secs_f64();
     let mut rows = Vec::new();
     let mut notes = BTreeMap::new();

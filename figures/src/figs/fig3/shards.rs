@@ -40,18 +40,13 @@ impl Paths {
     }
 }
 
-/// One share of the sweep: the cells of the batch groups (cells whose scenes
-/// differ only in Pe: one `(γ, resolution band)` of the grid) with group
-/// index `≡ index (mod count)`, groups numbered in the sorted cell order.
-/// Whole groups, so that a shard simulates exactly the ensemble batches an
-/// unsharded run does and its numbers are the same bytes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// `0 <= index < count`.
-    pub index: usize,
-    /// Number of shards.
-    pub count: usize,
-}
+/// One share of the sweep ([`crate::figs::shard`]): the cells of the
+/// batch groups (cells whose scenes differ only in Pe: one `(γ, resolution
+/// band)` of the grid) with group index `≡ index (mod count)`, groups
+/// numbered in the sorted cell order. Whole groups, so that a shard
+/// simulates exactly the ensemble batches an unsharded run does and its
+/// numbers are the same bytes.
+pub use crate::figs::shard::Shard;
 
 impl Shard {
     /// This share of `cells` (sorted by `(γ, Pe)`, as [`Config::cells`]).
@@ -65,40 +60,8 @@ impl Shard {
                     keys.push(k);
                     keys.len() - 1
                 });
-                g % self.count == self.index
+                self.takes(g)
             })
             .collect()
-    }
-
-    /// Parse `I/N`, or `N` alone with `I` from `SLURM_ARRAY_TASK_ID`.
-    pub fn parse(text: &str) -> Result<Shard, FigError> {
-        let err = |m: String| FigError::Other(format!("--shard {text}: {m}"));
-        let (i, n) = match text.split_once('/') {
-            Some((i, n)) => (
-                i.trim()
-                    .parse::<usize>()
-                    .map_err(|e| err(format!("index: {e}")))?,
-                n.trim()
-                    .parse::<usize>()
-                    .map_err(|e| err(format!("count: {e}")))?,
-            ),
-            None => {
-                let n = text
-                    .trim()
-                    .parse::<usize>()
-                    .map_err(|e| err(format!("count: {e}")))?;
-                let id = std::env::var("SLURM_ARRAY_TASK_ID")
-                    .map_err(|_| err("no index given and SLURM_ARRAY_TASK_ID is not set".into()))?;
-                let i = id
-                    .trim()
-                    .parse::<usize>()
-                    .map_err(|e| err(format!("SLURM_ARRAY_TASK_ID={id}: {e}")))?;
-                (i, n)
-            }
-        };
-        if n == 0 || i >= n {
-            return Err(err(format!("need 0 <= I < N, got I = {i}, N = {n}")));
-        }
-        Ok(Shard { index: i, count: n })
     }
 }
