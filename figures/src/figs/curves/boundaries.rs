@@ -5,8 +5,11 @@
 //! 1e-9 relative; the curves are computed on Fig. 3's γ grid) whose Pe lies
 //! in `[pe_lo − pe_error, pe_hi + pe_error]` are the edge's points; the
 //! edge is *explained* when one of them is of the kind that changes the
-//! stability the edge separates: a Hopf point for an edge with HSS on one
-//! side, a torus, period-doubling or fold point for any other edge. Curve
+//! stability the edge separates (a Hopf point for an edge with HSS on one
+//! side, a torus, period-doubling or fold point for any other edge) and has
+//! an error estimate: a point with a NaN `pe_error` was not found again at
+//! the finer resolution, so it is shown in its edge but explains nothing.
+//! Curve
 //! points at a γ row of Fig. 3 inside no edge lie inside a stretch of one
 //! class; points at a γ without a row, or beyond the row's Pe range, are
 //! outside the diagram.
@@ -175,7 +178,9 @@ pub fn pair(cells: &[CellResult], curves: &[CurveRow]) -> Pairing {
     let mut out = Pairing::default();
     for e in edges(cells) {
         let points: Vec<Point> = pts.iter().filter(|p| in_edge(&e, p)).cloned().collect();
-        let explained = points.iter().any(|p| e.explained_by(p.kind));
+        let explained = points
+            .iter()
+            .any(|p| e.explained_by(p.kind) && p.pe_error.is_finite());
         if !explained {
             out.unexplained.push(e);
         }
@@ -241,7 +246,7 @@ fn fmt_point(p: &Point) -> String {
     let err = if p.pe_error.is_finite() {
         format!(" ± {:.1e}", p.pe_error)
     } else {
-        String::new()
+        " (not found at the finer resolution)".to_string()
     };
     format!("{} ({}) at Pe {:.4}{err}", p.kind.name(), p.orbit, p.pe)
 }
@@ -275,7 +280,8 @@ pub fn markdown(p: &Pairing) -> String {
          widened by its error estimate; it explains the edge when it is a Hopf \
          point and the edge has HSS on one side, or a torus, period-doubling or \
          fold point and the edge separates two oscillating classes (or a run that \
-         blew up). An edge that no curve explains is not a local bifurcation of \
+         blew up), and it was found again at the finer resolution (a point \
+         without an error estimate explains nothing). An edge that no curve explains is not a local bifurcation of \
          the computed orbits: there the classifier's window and threshold, a \
          global bifurcation, or bistability (which attractor the simulation \
          reaches from its start) decides the class. A curve point inside a \
@@ -495,6 +501,26 @@ mod tests {
             "{md}"
         );
         assert!(md.contains("inside regular (Pe 6 … 7)"), "{md}");
+    }
+
+    /// A point that the finer resolution did not find (NaN error) is listed
+    /// in its edge but does not explain it.
+    #[test]
+    fn a_point_without_an_error_estimate_explains_nothing() {
+        let g = 1e-5;
+        let cells = row(g);
+        let p = pair(
+            &cells,
+            &[point(CurveKind::Torus, "symmetric", g, 5.8, f64::NAN)],
+        );
+        assert_eq!(p.edges[1].points.len(), 1);
+        assert!(!p.edges[1].explained);
+        assert!(
+            markdown(&p)
+                .contains("torus (symmetric) at Pe 5.8000 (not found at the finer resolution)"),
+            "{}",
+            markdown(&p)
+        );
     }
 
     #[test]
