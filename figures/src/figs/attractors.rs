@@ -197,7 +197,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
             let (_, key, hit) = r?;
             runs.push((key, hit));
         }
-        return Ok(super::shard::share_outcome(
+        return Ok(Outcome::of_share(
             ID,
             sh,
             runs,

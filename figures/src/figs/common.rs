@@ -53,6 +53,30 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    /// What a share of target `id` reports (`super::shard`): the runs it
+    /// computed or found in the cache (`runs`, of `total` jobs, each a
+    /// `what`), no numbers and no files; one line on stderr says how the
+    /// target is then written.
+    pub fn of_share(
+        id: &str,
+        shard: super::shard::Shard,
+        runs: Vec<(String, bool)>,
+        total: usize,
+        what: &str,
+    ) -> Outcome {
+        eprintln!(
+            "{id}: share {}/{}: {} of {total} {what} in the cache; `porodrop figure {id}` writes the target from it",
+            shard.index,
+            shard.count,
+            runs.len(),
+        );
+        Outcome {
+            numbers: BTreeMap::new(),
+            runs,
+            paths: Vec::new(),
+        }
+    }
+
     /// Whether every run came from the cache (true for a target without runs).
     pub fn all_hits(&self) -> bool {
         self.runs.iter().all(|(_, h)| *h)

@@ -9,8 +9,7 @@
 //! the cache and writes the target. On a cluster the cache must be on a file
 //! system every node sees ([`docs/cluster.md`](../../../docs/cluster.md)).
 
-use super::common::{FigError, Outcome};
-use std::collections::BTreeMap;
+use crate::error::FigError;
 
 /// A share of a target's jobs: `index` of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,29 +56,6 @@ impl Shard {
             return Err(err(format!("need 0 <= I < N, got I = {i}, N = {n}")));
         }
         Ok(Shard { index: i, count: n })
-    }
-}
-
-/// What a share of target `id` reports: the runs it computed or found in
-/// the cache (`runs`, of `total` jobs, each a `what`), no numbers and no
-/// files; one line on stderr says how the target is then written.
-pub fn share_outcome(
-    id: &str,
-    shard: Shard,
-    runs: Vec<(String, bool)>,
-    total: usize,
-    what: &str,
-) -> Outcome {
-    eprintln!(
-        "{id}: share {}/{}: {} of {total} {what} in the cache; `porodrop figure {id}` writes the target from it",
-        shard.index,
-        shard.count,
-        runs.len(),
-    );
-    Outcome {
-        numbers: BTreeMap::new(),
-        runs,
-        paths: Vec::new(),
     }
 }
 

@@ -162,13 +162,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         for (s, t) in specs.iter().zip(traced) {
             runs.push((key(s), t?.2));
         }
-        return Ok(crate::figs::shard::share_outcome(
-            ID,
-            sh,
-            runs,
-            CURVES.len(),
-            "curves",
-        ));
+        return Ok(Outcome::of_share(ID, sh, runs, CURVES.len(), "curves"));
     }
     let wall = t0.elapsed().as_secs_f64();
     let mut rows = Vec::new();
