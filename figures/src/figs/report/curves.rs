@@ -7,8 +7,11 @@
 use crate::figs::common::FigError;
 use crate::figs::curves::boundaries::{markdown, pair};
 use crate::figs::curves::draw::{ATTRACTORS_STEM, FIG3_STEM};
+use crate::figs::curves::points::CurveRow;
 use crate::figs::curves::read::read_curves;
 use crate::figs::fig3::frame_rows;
+use solver::stability::Symmetry;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -71,15 +74,51 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
         }
     );
     out.push_str(&markdown(&pair(&cells, &curves)));
+    out.push_str(&unconfirmed(&curves));
     Ok(())
+}
+
+/// The curve points without an error estimate (NaN `pe_error`: the finer
+/// resolution did not find the event within a march of it), per kind,
+/// orbit and class, with their count and Pe range; empty when there are
+/// none.
+fn unconfirmed(curves: &[CurveRow]) -> String {
+    let mut groups: BTreeMap<(&str, &str, &str), (usize, f64, f64)> = BTreeMap::new();
+    for r in curves.iter().filter(|r| !r.pe_error.is_finite()) {
+        let class = match r.class {
+            Symmetry::Symmetric => "symmetric",
+            Symmetry::Antisymmetric => "antisymmetric",
+        };
+        let g =
+            groups
+                .entry((r.kind, r.orbit, class))
+                .or_insert((0, f64::INFINITY, f64::NEG_INFINITY));
+        *g = (g.0 + 1, g.1.min(r.pe), g.2.max(r.pe));
+    }
+    if groups.is_empty() {
+        return String::new();
+    }
+    let mut out = String::from(
+        "\n**Points the finer resolution does not confirm.** Each point is followed \
+         from its own orbit to `N + 16` nodes and `dt / 2` at its γ; these were not \
+         found there within a march of the point, so their Pe is not resolved at the \
+         curves' resolution and they carry no error estimate (and explain no edge):\n\n",
+    );
+    for ((kind, orbit, class), (n, lo, hi)) in groups {
+        let _ = writeln!(
+            out,
+            "- {kind} of the {orbit} orbit ({class} multiplier): {n} points, Pe {lo:.3} … {hi:.3}"
+        );
+    }
+    out.push('\n');
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figs::curves::points::{curve_frame, CurveRow};
+    use crate::figs::curves::points::curve_frame;
     use crate::figs::fig3::{rows_frame, CellResult, Class};
-    use solver::stability::Symmetry;
 
     fn cell(pe: f64, class: Class) -> CellResult {
         CellResult {
@@ -148,6 +187,35 @@ mod tests {
         assert!(
             out.contains("| 1e-5 | 5.5 → 6 | HSS → non-moving | hopf (symmetric)"),
             "{out}"
+        );
+    }
+
+    #[test]
+    fn unconfirmed_points_are_listed_per_kind_and_class() {
+        let row = |pe: f64, err: f64| CurveRow {
+            maximum: None,
+            seed: None,
+            kind: "period_doubling",
+            orbit: "symmetric",
+            gamma_kg_s: 1e-5,
+            pe,
+            period_s: 27.0,
+            multiplier_modulus: 1.0,
+            multiplier_argument_rad: std::f64::consts::PI,
+            pe_error: err,
+            n: 32,
+            dt_s: 0.05,
+            class: Symmetry::Symmetric,
+        };
+        assert_eq!(unconfirmed(&[row(7.39, 2.6e-5)]), "");
+        let md = unconfirmed(&[
+            row(9.1663, f64::NAN),
+            row(8.9097, f64::NAN),
+            row(7.39, 2.6e-5),
+        ]);
+        assert!(
+            md.contains("- period_doubling of the symmetric orbit (symmetric multiplier): 2 points, Pe 8.910 … 9.166"),
+            "{md}"
         );
     }
 
