@@ -34,10 +34,10 @@ use std::time::Instant;
 /// Target id.
 pub const ID: &str = "curves";
 
-/// Nodes of the coarse curves (the refined ones: `N + 16`).
+/// Nodes of the curves (their points refined at `N + 16`).
 pub const N: usize = 32;
 
-/// Target step of the coarse curves' period maps (s; the refined: half).
+/// Target step of the curves' period maps (s; their points refined at half).
 pub const DT_S: f64 = 0.05;
 
 /// The curves computed: kind and branch (`None`: the HSS).
