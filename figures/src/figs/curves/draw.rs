@@ -11,7 +11,9 @@
 //! the first continues to the point of the second nearest in Pe (pairs
 //! taken from the closest up, each point used once); a point left over
 //! starts a new piece. Colour and marker tell the kind, the marker's fill
-//! the orbit (open: symmetric, filled: antisymmetric).
+//! the orbit (open: symmetric, filled: antisymmetric); points without an
+//! error estimate (not found again at the finer resolution) make pieces of
+//! their own, drawn grey.
 
 use super::points::{CurveKind, CurveRow};
 use super::read::{kind_of, KINDS};
@@ -49,6 +51,10 @@ pub struct Piece {
     pub class: Symmetry,
     /// The points, one per γ (kg/s, 1).
     pub points: Vec<(f64, f64)>,
+    /// Whether its points carry an error estimate (found again at the
+    /// finer resolution); unconfirmed points make pieces of their own,
+    /// drawn grey.
+    pub confirmed: bool,
 }
 
 /// γ within 1e-9 relative (γ = 0 only exactly).
@@ -85,12 +91,14 @@ pub fn pieces(curves: &[CurveRow]) -> Vec<Piece> {
         .filter(|r| !r.gamma_kg_s.is_nan() && !r.pe.is_nan())
         .filter_map(|r| Some((kind_of(r.kind)?, r)))
         .collect();
-    let mut groups: Vec<(CurveKind, &'static str, Symmetry)> =
-        rows.iter().map(|(k, r)| (*k, r.orbit, r.class)).collect();
-    groups.sort_by_key(|(k, o, c)| (kind_rank(*k), *o, class_rank(*c)));
+    let mut groups: Vec<(CurveKind, &'static str, Symmetry, bool)> = rows
+        .iter()
+        .map(|(k, r)| (*k, r.orbit, r.class, r.pe_error.is_finite()))
+        .collect();
+    groups.sort_by_key(|(k, o, c, f)| (kind_rank(*k), *o, class_rank(*c), !*f));
     groups.dedup();
     let mut out = Vec::new();
-    for (kind, orbit, class) in groups {
+    for (kind, orbit, class, confirmed) in groups {
         let grid = grid_of(
             rows.iter()
                 .filter(|(k, r)| *k == kind && r.orbit == orbit)
@@ -105,6 +113,7 @@ pub fn pieces(curves: &[CurveRow]) -> Vec<Piece> {
                     *k == kind
                         && r.orbit == orbit
                         && r.class == class
+                        && r.pe_error.is_finite() == confirmed
                         && same_gamma(r.gamma_kg_s, g)
                 })
                 .map(|(_, r)| r.pe)
@@ -149,9 +158,22 @@ pub fn pieces(curves: &[CurveRow]) -> Vec<Piece> {
             orbit,
             class,
             points,
+            confirmed,
         }));
     }
     out
+}
+
+/// The grey of the points not confirmed at the finer resolution.
+pub const UNCONFIRMED: RGBColor = RGBColor(165, 165, 165);
+
+/// The colour of a piece: its kind's, grey where unconfirmed.
+fn piece_color(p: &Piece) -> RGBColor {
+    if p.confirmed {
+        kind_color(p.kind)
+    } else {
+        UNCONFIRMED
+    }
 }
 
 /// The colour of a kind's curve.
@@ -194,15 +216,15 @@ fn marker_shape(k: CurveKind, r: i32) -> Vec<(i32, i32)> {
 }
 
 /// The marker of `kind` as pixel elements around the origin: a white halo,
-/// then the shape filled with the kind's colour (`filled`) or with white
-/// and outlined in it.
+/// then the shape filled with `col` (`filled`) or with white and outlined
+/// in it.
 fn marker_elements(
     kind: CurveKind,
+    col: RGBColor,
     filled: bool,
     r: i32,
     w: u32,
 ) -> Vec<(Vec<(i32, i32)>, ShapeStyle)> {
-    let col = kind_color(kind);
     let shape = marker_shape(kind, r);
     let halo = marker_shape(kind, r + w as i32 + 1);
     let mut outline = shape.clone();
@@ -227,7 +249,7 @@ fn draw_marker_at<DB: DrawingBackend>(
     r: i32,
     w: u32,
 ) -> Result<(), PlotError> {
-    for (pts, style) in marker_elements(kind, filled, r, w) {
+    for (pts, style) in marker_elements(kind, kind_color(kind), filled, r, w) {
         let pts: Vec<(i32, i32)> = pts.iter().map(|(a, b)| (x + a, y + b)).collect();
         if style.filled {
             area.draw(&Polygon::new(pts, style))?;
@@ -268,12 +290,12 @@ fn draw_pieces<DB: DrawingBackend>(
             )))?;
             chart.draw_series(std::iter::once(PathElement::new(
                 run.clone(),
-                kind_color(p.kind).stroke_width(lw),
+                piece_color(p).stroke_width(lw),
             )))?;
         }
         let filled = p.orbit == "antisymmetric";
         for &pt in runs.iter().flatten() {
-            for (shape, style) in marker_elements(p.kind, filled, r, mw) {
+            for (shape, style) in marker_elements(p.kind, piece_color(p), filled, r, mw) {
                 if style.filled {
                     chart.draw_series(std::iter::once(
                         EmptyElement::at(pt) + Polygon::new(shape, style),
@@ -339,6 +361,18 @@ fn curves_legend<DB: DrawingBackend>(
         )?;
         bar.draw_text(text, &small, (x0 + sq + 8, y + st.px(4.0) as i32))?;
         y += sq + st.px(8.0) as i32;
+    }
+    if pieces.iter().any(|p| !p.confirmed) {
+        let mid = y + sq / 2;
+        bar.draw(&PathElement::new(
+            vec![(x0, mid), (x0 + sq, mid)],
+            UNCONFIRMED.stroke_width(st.px(3.5)),
+        ))?;
+        bar.draw_text(
+            "grey: unconfirmed",
+            &small,
+            (x0 + sq + 8, y + st.px(4.0) as i32),
+        )?;
     }
     Ok(())
 }
@@ -535,6 +569,23 @@ mod tests {
         assert_eq!(p.len(), 2, "{p:?}");
         assert_eq!(p[0].kind, CurveKind::Hopf);
         assert_eq!(p[1].points, vec![(1e-6, 7.0), (1e-4, 7.2)]);
+    }
+
+    #[test]
+    fn unconfirmed_points_make_pieces_of_their_own() {
+        let p = CurveKind::PeriodDoubling;
+        let mut lost = pt(p, "symmetric", 1e-5, 9.2);
+        lost.pe_error = f64::NAN;
+        let rows = vec![
+            pt(p, "symmetric", 1e-6, 9.0),
+            lost,
+            pt(p, "symmetric", 1e-4, 9.4),
+        ];
+        let pc = pieces(&rows);
+        assert_eq!(pc.len(), 3, "{pc:?}");
+        assert_eq!(pc.iter().filter(|x| !x.confirmed).count(), 1);
+        assert_eq!(piece_color(&pc[2]), UNCONFIRMED);
+        assert_eq!(piece_color(&pc[0]), kind_color(p));
     }
 
     #[test]

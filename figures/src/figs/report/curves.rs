@@ -65,7 +65,8 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
         out,
         "The curves (`data/{CURVES}`, {} points) drawn over Fig. 3's classes{}; \
          colour and marker tell the kind, an open marker the symmetric orbit, a \
-         filled one the antisymmetric orbit.\n",
+         filled one the antisymmetric orbit; grey pieces are points the finer \
+         resolution does not confirm (listed below).\n",
         curves.len(),
         if root.join(ATTRACTORS).exists() {
             " and over the attractor map"
