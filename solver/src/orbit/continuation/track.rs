@@ -10,21 +10,22 @@
 //! condition `tᵀ(z − z₀) = −h`: a branch point `A` behind the event by about
 //! `h` in the arclength. From `A` the branch is marched forward along `t`
 //! by the shared predictor–corrector ([`super::march`]), first step `h`
-//! (for a fold, back along `−t` where the test function's sign at `A` shows
-//! that `A` lies past the fold: a maximum of Pe is approached rising),
-//! watching only what is tracked (the fold's test function `ψ = t_Pe`, or
+//! (or back along `−t`, where the event's test function at `A` shows that
+//! `A` lies past the event: a maximum of Pe is approached rising, a
+//! multiplier that leaves the circle is inside before), watching only what
+//! is tracked (the fold's test function `ψ = t_Pe`, or
 //! the unstable count of the class), and stops at the first such event,
 //! which is located as on a whole branch (the root of `ψ`, or the Illinois
 //! bracket on `|μ| − 1`). So a tracked event is located by the same test
 //! function and to the same tolerance as on a whole branch; what tracking
 //! saves is the branch from the Hopf point to the event.
 //!
-//! An event that is not met within `max_points` steps, or within `pe_window`
-//! of `z₀`'s Pe, or a fold of the other orientation met first (a
-//! neighbouring turn of a snaking branch), is an error: the event has moved by more than the march
-//! covers, or has ended between the two values of γ (a codimension-two
-//! point: two folds meeting in a cusp, a crossing meeting a fold). The
-//! caller decides, by a whole branch at that γ.
+//! An event that is not met within `max_points` steps, or within
+//! `pe_window` of `z₀`'s Pe, or a fold of the other orientation met first
+//! (a neighbouring turn of a snaking branch), is an error: the event has
+//! moved by more than the march covers, or has ended between the two values
+//! of γ (a codimension-two point: two folds meeting in a cusp, a crossing
+//! meeting a fold). The caller decides, by a whole branch at that γ.
 
 use super::corrector::correct;
 use super::events::ranked;
@@ -119,8 +120,14 @@ pub fn track_event(
             base.gamma
         ))
     })?;
-    let mut psi0 =
-        exact_tangent(base, &basis, t_ref, &a, (&t.0, t.1, t.2), kind).map_or(t.2, |e| e.v.2);
+    // The fold's test function at `A` (a march that locates no folds uses
+    // the secant's Pe component instead: no exact tangent).
+    let mut psi0 = match what {
+        Tracked::Fold { .. } => {
+            exact_tangent(base, &basis, t_ref, &a, (&t.0, t.1, t.2), kind).map_or(t.2, |e| e.v.2)
+        }
+        Tracked::Crossing { .. } => t.2,
+    };
     let model_a = Model::new(Params {
         pe: a.pe,
         ..base.clone()
