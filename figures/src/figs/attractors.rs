@@ -180,12 +180,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         .build()
         .map_err(|e| FigError::Other(e.to_string()))?;
     // Every row job, or this share's (`figs::shard`).
-    let jobs: Vec<(f64, Branch)> = jobs
-        .into_iter()
-        .enumerate()
-        .filter(|&(j, _)| ctx.shard.is_none_or(|sh| sh.takes(j)))
-        .map(|(_, jb)| jb)
-        .collect();
+    let jobs = super::shard::share(ctx.shard, jobs);
     let done: Vec<Result<(RowRun, String, bool), FigError>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(g, b)| row_job(&cache, g, b, &row_cells(g), &cfg.orbit, ctx.force))

@@ -59,6 +59,16 @@ impl Shard {
     }
 }
 
+/// The jobs of `shard` among `jobs` (in their fixed order), or all of them
+/// without a shard.
+pub fn share<T>(shard: Option<Shard>, jobs: Vec<T>) -> Vec<T> {
+    jobs.into_iter()
+        .enumerate()
+        .filter(|&(j, _)| shard.is_none_or(|sh| sh.takes(j)))
+        .map(|(_, job)| job)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -74,5 +84,10 @@ mod tests {
                 assert_eq!(takers, 1, "job {j} of {count} shares");
             }
         }
+        assert_eq!(share(None, vec![1, 2, 3]), vec![1, 2, 3]);
+        assert_eq!(
+            share(Some(Shard { index: 1, count: 2 }), vec![1, 2, 3, 4]),
+            vec![2, 4]
+        );
     }
 }

@@ -18,7 +18,7 @@
 //! (a tracked point and the whole branch's agree to their error estimates).
 
 use super::points::{
-    crossing_kind, curve_options, points_at, refine_rows, CurveKind, CurveRow, CurveSpec,
+    crossing_kind, curve_options, points_at, refine_rows, refined, CurveKind, CurveRow, CurveSpec,
 };
 use crate::figs::common::FigError;
 use rayon::prelude::*;
@@ -349,12 +349,6 @@ pub fn trace(
     r.extend(r0);
     m.extend(m0);
     (r, m)
-}
-
-/// The refined resolution of a curve at `n` nodes and step `dt_s`:
-/// `(N + 16, dt / 2)`.
-pub fn refined(n: usize, dt_s: f64) -> (usize, f64) {
-    (n + 16, 0.5 * dt_s)
 }
 
 /// Every point of `spec`'s curve at its resolution ([`trace`]) and, with

@@ -325,6 +325,12 @@ pub fn points_at(
     (rows, notes)
 }
 
+/// The refined resolution of a curve at `n` nodes and step `dt_s`:
+/// `(N + 16, dt / 2)`.
+pub fn refined(n: usize, dt_s: f64) -> (usize, f64) {
+    (n + 16, 0.5 * dt_s)
+}
+
 /// The refined error estimate: each coarse row's `pe_error` becomes
 /// `|pe(N, dt) - pe(N + 16, dt / 2)|` with the refined row of the same
 /// γ, kind, branch, class (and fold orientation) nearest in Pe (used for
@@ -345,13 +351,14 @@ pub fn refine_rows(coarse: &mut [CurveRow], fine: &[CurveRow], notes: &mut Vec<S
         match twin {
             Some(f) => r.pe_error = (r.pe - f.pe).abs(),
             None => {
+                let (n2, dt2) = refined(r.n as usize, r.dt_s);
                 notes.push(format!(
                     "γ = {:e} kg/s: the {} point at Pe {:.6} has no counterpart at N {}, dt {}: its error is unknown (NaN)",
                     r.gamma_kg_s,
                     r.kind,
                     r.pe,
-                    r.n + 16,
-                    0.5 * r.dt_s
+                    n2,
+                    dt2
                 ));
                 r.pe_error = f64::NAN;
             }

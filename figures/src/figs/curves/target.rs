@@ -17,9 +17,9 @@
 //! of the tracing, key numbers at γ 1e-5 kg/s), and the curves drawn over
 //! Fig. 3 and, where `cargo xtask attractors` has run, the attractor map.
 
-use super::chain::{refined, refined_trace};
+use super::chain::refined_trace;
 use super::draw::{plot_over_attractors, plot_over_fig3, ATTRACTORS_STEM, FIG3_STEM};
-use super::points::{curve_frame, CurveKind, CurveRow, CurveSpec};
+use super::points::{curve_frame, refined, CurveKind, CurveRow, CurveSpec};
 use super::read::frame_curves;
 use crate::figs::attractors::draw::read_map_cells;
 use crate::figs::common::*;
@@ -148,12 +148,7 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     // Every curve as an independent task on one pool (its points are
     // refined in parallel on the same pool), or this share's curves
     // (`figs::shard`).
-    let specs: Vec<CurveSpec> = specs
-        .into_iter()
-        .enumerate()
-        .filter(|&(j, _)| ctx.shard.is_none_or(|sh| sh.takes(j)))
-        .map(|(_, s)| s)
-        .collect();
+    let specs = crate::figs::shard::share(ctx.shard, specs);
     let t0 = Instant::now();
     let traced: Vec<Result<Traced, FigError>> =
         pool.install(|| specs.par_iter().map(|s| one(s, ctx.force)).collect());
@@ -221,9 +216,10 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let mut m = summary_of(&numbers);
     m.insert("points".into(), serde_json::json!(counts));
     m.insert("notes".into(), serde_json::json!(notes));
+    let (n2, dt2) = refined(N, DT_S);
     m.insert(
         "resolution".into(),
-        serde_json::json!({"n": N, "dt_s": DT_S, "refined_n": N + 16, "refined_dt_s": 0.5 * DT_S}),
+        serde_json::json!({"n": N, "dt_s": DT_S, "refined_n": n2, "refined_dt_s": dt2}),
     );
     m.insert("wall_s".into(), serde_json::json!(wall));
     write_summary(&sum, &m)?;
