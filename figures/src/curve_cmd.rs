@@ -23,7 +23,8 @@ use std::time::Instant;
 /// Flags of `porodrop curve`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CurveArgs {
-    /// What the curve is made of: hopf, torus, period_doubling or fold.
+    /// What the curve is made of: hopf, torus, period_doubling or fold;
+    /// `torus,period_doubling` locates both on one continuation a γ.
     #[arg(long)]
     pub kind: String,
     /// Whose bifurcation: hss (with hopf) or the symmetric or antisymmetric
@@ -77,17 +78,23 @@ fn bad(msg: String) -> FigError {
 /// Check every flag of `porodrop curve` (one error naming the first bad one;
 /// the command line gives exit code 2 and writes nothing).
 pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
-    let kind = match a.kind.as_str() {
-        "hopf" => CurveKind::Hopf,
-        "torus" => CurveKind::Torus,
-        "period_doubling" => CurveKind::PeriodDoubling,
-        "fold" => CurveKind::Fold,
-        k => {
-            return Err(bad(format!(
-                "--kind {k}: unknown (known: hopf, torus, period_doubling, fold)"
-            )))
+    let mut kinds = Vec::new();
+    for k in a.kind.split(',').map(str::trim) {
+        let kind = match k {
+            "hopf" => CurveKind::Hopf,
+            "torus" => CurveKind::Torus,
+            "period_doubling" => CurveKind::PeriodDoubling,
+            "fold" => CurveKind::Fold,
+            k => {
+                return Err(bad(format!(
+                    "--kind {k}: unknown (known: hopf, torus, period_doubling, fold)"
+                )))
+            }
+        };
+        if !kinds.contains(&kind) {
+            kinds.push(kind);
         }
-    };
+    }
     let branch = match a.orbit.as_str() {
         "hss" => None,
         "symmetric" => Some(Branch::Symmetric),
@@ -98,7 +105,14 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
             )))
         }
     };
-    match (kind, branch) {
+    let alone = |k: CurveKind| kinds.contains(&k) && kinds.len() > 1;
+    if alone(CurveKind::Hopf) || alone(CurveKind::Fold) {
+        return Err(bad(format!(
+            "--kind {}: hopf and fold each make a curve alone (only torus,period_doubling combine)",
+            a.kind
+        )));
+    }
+    match (kinds[0], branch) {
         (CurveKind::Hopf, Some(b)) => {
             return Err(bad(format!(
                 "--kind hopf --orbit {}: a Hopf point is a bifurcation of the HSS (--orbit hss)",
@@ -108,7 +122,7 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
         (k, None) if k != CurveKind::Hopf => {
             return Err(bad(format!(
                 "--kind {} --orbit hss: a {} is a bifurcation of an orbit (--orbit symmetric or antisymmetric)",
-                k.name(),
+                a.kind,
                 k.name()
             )))
         }
@@ -162,7 +176,7 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
         gammas.insert(0, 0.0);
     }
     Ok(CurveSpec {
-        kind,
+        kinds,
         branch,
         gammas,
         pe_min: a.pe_min,
@@ -192,7 +206,7 @@ pub fn curve_cmd(a: CurveArgs) -> Result<(), FigError> {
             "porodrop.git_commit".into(),
             crate::figs::common::git_commit(),
         ),
-        ("porodrop.kind".into(), spec.kind.name().to_string()),
+        ("porodrop.kind".into(), spec.name()),
         (
             "porodrop.orbit".into(),
             spec.branch.map_or("hss", |b| b.name()).to_string(),
@@ -206,11 +220,11 @@ pub fn curve_cmd(a: CurveArgs) -> Result<(), FigError> {
     println!(
         "{}",
         serde_json::json!({
-            "kind": spec.kind.name(), "orbit": spec.branch.map_or("hss", |b| b.name()),
+            "kind": spec.name(), "orbit": spec.branch.map_or("hss", |b| b.name()),
             "gammas": spec.gammas.len(), "points": rows.len(), "notes": notes.len(),
             "wall_s": wall, "out": spec.out.display().to_string(),
             "rows": rows.iter().map(|r| serde_json::json!({
-                "gamma_kg_s": r.gamma_kg_s, "pe": r.pe, "orbit": r.orbit,
+                "kind": r.kind, "gamma_kg_s": r.gamma_kg_s, "pe": r.pe, "orbit": r.orbit,
                 "class": r.class, "period_s": r.period_s,
                 "multiplier_modulus": r.multiplier_modulus,
                 "multiplier_argument_rad": r.multiplier_argument_rad,

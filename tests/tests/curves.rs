@@ -241,6 +241,15 @@ fn bad_input_is_refused_and_writes_nothing() {
         (args("torus", "hss", &out), "--kind torus --orbit hss"),
         (args("fold", "sideways", &out), "--orbit sideways"),
         (
+            args("torus,fold", "symmetric", &out),
+            "--kind torus,fold: hopf and fold each make a curve alone",
+        ),
+        (args("torus,saddle", "symmetric", &out), "--kind saddle"),
+        (
+            args("torus,period_doubling", "hss", &out),
+            "--kind torus,period_doubling --orbit hss",
+        ),
+        (
             CurveArgs {
                 per_decade: 0,
                 ..args("hopf", "hss", &out)
@@ -272,6 +281,10 @@ fn bad_input_is_refused_and_writes_nothing() {
         );
         assert!(!out.exists());
     }
+    // Two crossing kinds make one curve of the branch's crossings.
+    let s = spec("torus, period_doubling,torus", "symmetric", 13.0);
+    assert_eq!(s.kinds, [CurveKind::Torus, CurveKind::PeriodDoubling]);
+    assert_eq!(s.name(), "torus+period_doubling");
     // The grid: K points a decade, both ends included, whole decades exact.
     let s = spec("hopf", "hss", 13.0);
     assert_eq!(s.gammas.len(), 5);
@@ -299,9 +312,15 @@ fn one_step_jitter(pe_dt: f64, pe_half_dt: f64, period_s: f64, dt: f64) -> f64 {
 /// the steps per period ([`one_step_jitter`], from the event tracked at
 /// half the step too).
 fn tracked_agrees_with_whole(kind: &str, orbit: &str, first_fold: bool, g0: f64, g1: f64) {
+    tracked_below(kind, orbit, first_fold, g0, g1, 13.0)
+}
+
+/// [`tracked_agrees_with_whole`] with the branches continued up to
+/// `pe_max`.
+fn tracked_below(kind: &str, orbit: &str, first_fold: bool, g0: f64, g1: f64, pe_max: f64) {
     use figures::figs::curves::chain::track_options;
     use solver::orbit::continuation::{track_event, Tracked};
-    let mut s = spec(kind, orbit, 13.0);
+    let mut s = spec(kind, orbit, pe_max);
     s.first_fold = first_fold;
     let (r0, n0) = points_at(&s, g0, 32, 0.05);
     let a = r0
@@ -355,6 +374,13 @@ fn tracked_agrees_with_whole(kind: &str, orbit: &str, first_fold: bool, g0: f64,
 #[test]
 fn a_tracked_torus_point_is_the_whole_branch_s() {
     tracked_agrees_with_whole("torus", "symmetric", false, 5.623413251903e-6, 1e-5);
+}
+
+/// γ = 0 is the tracing's last step, from the smallest positive γ of
+/// Fig. 3's rows (`chain::at_zero`, without a predicted shift).
+#[test]
+fn a_torus_point_tracked_to_zero_friction_is_the_whole_branch_s() {
+    tracked_below("torus", "symmetric", false, 1e-9, 0.0, 7.0);
 }
 
 #[test]

@@ -16,10 +16,18 @@
 //! are found only at the next whole branch: `whole_every` sets a whole
 //! branch at least every that many γ, a check of the tracked points as well
 //! (a tracked point and the whole branch's agree to their error estimates).
+//!
+//! A curve may hold several kinds of crossing of one branch (the symmetric
+//! orbit's torus and period-doubling points): one whole branch locates them
+//! all, each classified by its multiplier, and each piece tracks its own
+//! kind. γ = 0, the paper's frictionless case, is off the logarithmic grid:
+//! it is the tracing's last step, from the smallest positive γ
+//! ([`at_zero`]).
 
 use super::points::{
     crossing_kind, curve_options, points_at, refine_rows, refined, CurveKind, CurveRow, CurveSpec,
 };
+use super::read::kind_of;
 use crate::figs::common::FigError;
 use rayon::prelude::*;
 use solver::orbit::continuation::{track_event, Seed, TrackOptions, CROSSING_TOL_PE};
@@ -150,16 +158,28 @@ fn track(
     n: usize,
     dt_s: f64,
 ) -> Result<CurveRow, String> {
+    let last = piece.rows.last().ok_or("the piece has no point")?;
+    let kind = kind_of(last.kind).ok_or("the point has no kind")?;
     let seed = piece.predicted_seed(gamma).ok_or("the point has no seed")?;
-    follow(spec, &seed, gamma, n, dt_s, piece.predicted_shift(gamma))
+    follow(
+        spec,
+        kind,
+        &seed,
+        gamma,
+        n,
+        dt_s,
+        piece.predicted_shift(gamma),
+    )
 }
 
-/// The event of `seed` (its orbit, at another γ or carried to `n` nodes)
-/// followed to `gamma` at `n` nodes and step `dt_s` (s), with the predicted
-/// Pe shift `shift`: the located point (the same kind of event, and for a
-/// fold the same orientation, `track_event`), or why not.
+/// The event of `seed`, a point of kind `kind` (its orbit, at another γ or
+/// carried to `n` nodes), followed to `gamma` at `n` nodes and step `dt_s`
+/// (s), with the predicted Pe shift `shift`: the located point (the same
+/// kind of event, and for a fold the same orientation, `track_event`), or
+/// why not.
 fn follow(
     spec: &CurveSpec,
+    kind: CurveKind,
     seed: &Seed,
     gamma: f64,
     n: usize,
@@ -174,7 +194,7 @@ fn follow(
     };
     let opts = track_options(dt_s);
     let run = track_event(&base, branch, seed, shift, &opts).map_err(|e| e.to_string())?;
-    if spec.kind == CurveKind::Fold {
+    if kind == CurveKind::Fold {
         Ok(CurveRow::of_fold(branch, gamma, n, dt_s, &run.folds[0]))
     } else {
         let c = &run.crossings[0];
@@ -184,15 +204,15 @@ fn follow(
                 c.pe, c.pe_error
             ));
         }
-        if crossing_kind(c) != Some(spec.kind) {
+        if crossing_kind(c) != Some(kind) {
             return Err(format!(
                 "the first crossing met (Pe {:.6}, argument {:.4} rad) is not a {}",
                 c.pe,
                 c.argument_rad,
-                spec.kind.name()
+                kind.name()
             ));
         }
-        Ok(CurveRow::of_crossing(spec.kind, branch, gamma, n, dt_s, c))
+        Ok(CurveRow::of_crossing(kind, branch, gamma, n, dt_s, c))
     }
 }
 
@@ -213,7 +233,8 @@ pub fn refine_point(
         ..Params::default()
     };
     let seed = seed.resampled(&to).map_err(|e| e.to_string())?;
-    follow(spec, &seed, row.gamma_kg_s, n, dt_s, 0.0)
+    let kind = kind_of(row.kind).ok_or("the point has no kind")?;
+    follow(spec, kind, &seed, row.gamma_kg_s, n, dt_s, 0.0)
 }
 
 /// Every point of `spec`'s orbit curve over its γ grid (γ > 0, ascending)
@@ -243,7 +264,7 @@ pub fn chain_rows(
                     {
                         notes.push(format!(
                             "γ = {g:e} kg/s, N {n}: two pieces of the {} curve met at Pe {:.6}; one ends",
-                            spec.kind.name(),
+                            r.kind,
                             r.pe
                         ));
                         done.push(p);
@@ -256,7 +277,7 @@ pub fn chain_rows(
                 Ok(r) => {
                     notes.push(format!(
                         "γ = {g:e} kg/s, N {n}: the {} point tracked from Pe {:.6} left the range at Pe {:.6}",
-                        spec.kind.name(),
+                        r.kind,
                         p.rows.last().map_or(f64::NAN, |l| l.pe),
                         r.pe
                     ));
@@ -266,7 +287,7 @@ pub fn chain_rows(
                 Err(e) => {
                     notes.push(format!(
                         "γ = {g:e} kg/s, N {n}: the {} point at Pe {:.6} (γ = {:e}) not tracked: {e}",
-                        spec.kind.name(),
+                        p.rows.last().map_or("", |l| l.kind),
                         p.rows.last().map_or(f64::NAN, |l| l.pe),
                         p.rows.last().map_or(f64::NAN, |l| l.gamma_kg_s),
                     ));
@@ -289,7 +310,7 @@ pub fn chain_rows(
                         let t = q.rows.last().map_or(f64::NAN, |l| l.pe);
                         notes.push(format!(
                             "γ = {g:e} kg/s, N {n}: {} at Pe {:.8} tracked, {:.8} on the whole branch",
-                            spec.kind.name(),
+                            r.kind,
                             t,
                             r.pe
                         ));
@@ -314,8 +335,8 @@ pub fn chain_rows(
 
 /// The points of `spec`'s curve at `n` nodes and step `dt_s` (s), and the
 /// notes, on the current rayon pool. Hopf points: each γ on its own, in
-/// parallel. Orbit events: γ = 0 from its whole branch, the positive γ
-/// traced by [`chain_rows`] (a whole branch at least every `whole_every` γ).
+/// parallel. Orbit events: the positive γ traced by [`chain_rows`] (a whole
+/// branch at least every `whole_every` γ), then γ = 0 by [`at_zero`].
 pub fn trace(
     spec: &CurveSpec,
     n: usize,
@@ -336,19 +357,67 @@ pub fn trace(
         return (r, m);
     }
     let positive: Vec<f64> = spec.gammas.iter().copied().filter(|&g| g > 0.0).collect();
-    let ((mut r, mut m), (r0, m0)) = rayon::join(
-        || chain_rows(spec, &positive, n, dt_s, whole_every),
-        || {
-            if spec.gammas.contains(&0.0) {
-                points_at(spec, 0.0, n, dt_s)
-            } else {
-                (Vec::new(), Vec::new())
-            }
-        },
-    );
-    r.extend(r0);
-    m.extend(m0);
+    let (mut r, mut m) = chain_rows(spec, &positive, n, dt_s, whole_every);
+    if spec.gammas.contains(&0.0) {
+        let (r0, m0) = at_zero(spec, &r, positive.first().copied(), n, dt_s);
+        r.extend(r0);
+        m.extend(m0);
+    }
     (r, m)
+}
+
+/// The points at γ = 0 of a curve traced over the positive γ (`rows`,
+/// smallest γ `first`): each point at `first` followed to γ = 0 from its
+/// own orbit, without a predicted shift (the last step of the tracing in
+/// γ, towards 0); where one is not followed, or `first` has no point, the
+/// whole branch at γ = 0, whose events that no followed point holds are
+/// kept too. So an event at γ = 0 is missed only if it is absent at
+/// `first` and the tracking to 0 succeeds for every other point (with
+/// Fig. 3's `first` = 1e-9 kg/s, the events move by about 1e-5 in Pe
+/// between the two).
+fn at_zero(
+    spec: &CurveSpec,
+    rows: &[CurveRow],
+    first: Option<f64>,
+    n: usize,
+    dt_s: f64,
+) -> (Vec<CurveRow>, Vec<String>) {
+    let from: Vec<&CurveRow> = rows
+        .iter()
+        .filter(|r| Some(r.gamma_kg_s) == first)
+        .collect();
+    let followed: Vec<Result<CurveRow, String>> = from
+        .par_iter()
+        .map(|r| {
+            let kind = kind_of(r.kind).ok_or("the point has no kind")?;
+            let seed = r.seed.as_ref().ok_or("the point has no seed")?;
+            follow(spec, kind, seed, 0.0, n, dt_s, 0.0)
+        })
+        .collect();
+    let (mut out, mut notes) = (Vec::new(), Vec::new());
+    let mut whole = from.is_empty();
+    for (r, f) in from.iter().zip(followed) {
+        match f {
+            Ok(f) => out.push(f),
+            Err(e) => {
+                notes.push(format!(
+                    "γ = 0 kg/s, N {n}: the {} point at Pe {:.6} (γ = {:e}) not tracked: {e}",
+                    r.kind, r.pe, r.gamma_kg_s
+                ));
+                whole = true;
+            }
+        }
+    }
+    if whole {
+        let (more, m) = points_at(spec, 0.0, n, dt_s);
+        notes.extend(m);
+        for r in more {
+            if !out.iter().any(|q| same_event(q, &r)) {
+                out.push(r);
+            }
+        }
+    }
+    (out, notes)
 }
 
 /// Every point of `spec`'s curve at its resolution ([`trace`]) and, with

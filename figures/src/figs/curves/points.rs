@@ -47,8 +47,10 @@ impl CurveKind {
 /// A validated `porodrop curve` request.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveSpec {
-    /// What the curve is made of.
-    pub kind: CurveKind,
+    /// What the curve is made of: `[Hopf]`, `[Fold]`, or crossing kinds
+    /// (`Torus`, `PeriodDoubling`), which one continuation of the branch
+    /// locates together (each crossing classified by its multiplier).
+    pub kinds: Vec<CurveKind>,
     /// The orbit branch (`None`: the HSS, for Hopf points).
     pub branch: Option<Branch>,
     /// The γ grid, ascending (kg/s).
@@ -70,6 +72,25 @@ pub struct CurveSpec {
     pub jobs: usize,
     /// Output file.
     pub out: PathBuf,
+}
+
+impl CurveSpec {
+    /// Whether the curve holds points of kind `k`.
+    pub fn takes(&self, k: CurveKind) -> bool {
+        self.kinds.contains(&k)
+    }
+
+    /// Whether the curve is of folds (its continuation locates no
+    /// crossings).
+    pub fn folds(&self) -> bool {
+        self.takes(CurveKind::Fold)
+    }
+
+    /// The kinds' names joined by `+` (`torus+period_doubling`).
+    pub fn name(&self) -> String {
+        let names: Vec<&str> = self.kinds.iter().map(|k| k.name()).collect();
+        names.join("+")
+    }
 }
 
 /// `K` points a decade from `lo` to `hi` (kg/s), both included, each
@@ -218,7 +239,7 @@ pub fn points_at(
     let range = format!("[{}, {}]", spec.pe_min, spec.pe_max);
     let in_range = |pe: f64| pe >= spec.pe_min && pe <= spec.pe_max;
     let row = |class, orbit, pe, period_s, (m, a): (f64, f64), pe_error| CurveRow {
-        kind: spec.kind.name(),
+        kind: CurveKind::Hopf.name(),
         orbit,
         gamma_kg_s: gamma,
         pe,
@@ -265,10 +286,11 @@ pub fn points_at(
     };
     // Only what the curve needs: a fold curve locates no crossings, a
     // crossing curve no folds.
+    let folds = spec.folds();
     let watch = Watch {
-        classes: [spec.kind != CurveKind::Fold; 2],
-        folds: spec.kind == CurveKind::Fold,
-        stop_at_fold: spec.kind == CurveKind::Fold && spec.first_fold,
+        classes: [!folds; 2],
+        folds,
+        stop_at_fold: folds && spec.first_fold,
         stop_at_crossing: false,
     };
     let run =
@@ -277,18 +299,18 @@ pub fn points_at(
             Err(e) => {
                 notes.push(format!(
                 "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range}: {e}",
-                spec.kind.name(),
+                spec.name(),
                 branch.name()
             ));
                 return (rows, notes);
             }
         };
-    if spec.kind != CurveKind::Fold {
+    if !folds {
         for u in &run.unlocated {
             notes.push(format!("γ = {gamma:e} kg/s, N {n}: {u}"));
         }
     }
-    if spec.kind == CurveKind::Fold {
+    if folds {
         for f in run.folds.iter().filter(|f| in_range(f.pe)) {
             rows.push(CurveRow::of_fold(branch, gamma, n, dt_s, f));
         }
@@ -301,8 +323,8 @@ pub fn points_at(
                     c.pe, c.argument_rad
                 ));
             }
-            if k == Some(spec.kind) {
-                rows.push(CurveRow::of_crossing(spec.kind, branch, gamma, n, dt_s, c));
+            if let Some(k) = k.filter(|&k| spec.takes(k)) {
+                rows.push(CurveRow::of_crossing(k, branch, gamma, n, dt_s, c));
             }
         }
     }
@@ -315,7 +337,7 @@ pub fn points_at(
             .collect();
         notes.push(format!(
             "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range} (Hopf point Pe {:.4}; continuation stopped: {}; events: {})",
-            spec.kind.name(),
+            spec.name(),
             branch.name(),
             run.pe_hopf,
             run.stop,

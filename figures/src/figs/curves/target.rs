@@ -40,12 +40,16 @@ pub const N: usize = 32;
 /// Target step of the curves' period maps (s; their points refined at half).
 pub const DT_S: f64 = 0.05;
 
-/// The curves computed: kind and branch (`None`: the HSS).
-pub const CURVES: [(CurveKind, Option<Branch>); 4] = [
-    (CurveKind::Hopf, None),
-    (CurveKind::Torus, Some(Branch::Symmetric)),
-    (CurveKind::PeriodDoubling, Some(Branch::Symmetric)),
-    (CurveKind::Fold, Some(Branch::Antisymmetric)),
+/// The curves computed: kinds and branch (`None`: the HSS). The symmetric
+/// orbit's torus and period-doubling points are traced together, as the
+/// crossings of one branch (one whole branch a γ serves both).
+pub const CURVES: [(&[CurveKind], Option<Branch>); 3] = [
+    (&[CurveKind::Hopf], None),
+    (
+        &[CurveKind::Torus, CurveKind::PeriodDoubling],
+        Some(Branch::Symmetric),
+    ),
+    (&[CurveKind::Fold], Some(Branch::Antisymmetric)),
 ];
 
 /// A whole branch at least every this many γ of a traced curve (a check
@@ -53,7 +57,7 @@ pub const CURVES: [(CurveKind, Option<Branch>); 4] = [
 pub const WHOLE_EVERY: usize = 6;
 
 /// The spec of one curve over Fig. 3's γ rows.
-pub fn spec(kind: CurveKind, branch: Option<Branch>, cfg: &Fig3Config) -> CurveSpec {
+pub fn spec(kinds: &[CurveKind], branch: Option<Branch>, cfg: &Fig3Config) -> CurveSpec {
     let mut gammas: Vec<f64> = cfg
         .grid
         .gamma_kg_s
@@ -64,7 +68,7 @@ pub fn spec(kind: CurveKind, branch: Option<Branch>, cfg: &Fig3Config) -> CurveS
     gammas.sort_by(f64::total_cmp);
     gammas.dedup();
     CurveSpec {
-        kind,
+        kinds: kinds.to_vec(),
         branch,
         gammas,
         pe_min: cfg.grid.pe_min,
@@ -87,7 +91,7 @@ type Traced = (Vec<CurveRow>, Vec<String>, bool);
 fn key(s: &CurveSpec) -> String {
     let text = format!(
         "{:?} {:?} {:?} {} {} {} {} {:?} {} {WHOLE_EVERY}",
-        s.kind,
+        s.kinds,
         s.branch,
         s.gammas,
         s.pe_min,
@@ -167,8 +171,14 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     for (s, t) in specs.iter().zip(traced) {
         let (r, n, hit) = t?;
         runs.push((key(s), hit));
-        let name = format!("{}_{}", s.kind.name(), s.branch.map_or("hss", |b| b.name()));
-        counts.insert(name.clone(), r.len());
+        let name = format!("{}_{}", s.name(), s.branch.map_or("hss", |b| b.name()));
+        for k in &s.kinds {
+            let c = r.iter().filter(|p| p.kind == k.name()).count();
+            counts.insert(
+                format!("{}_{}", k.name(), s.branch.map_or("hss", |b| b.name())),
+                c,
+            );
+        }
         if !n.is_empty() {
             notes.insert(name, n);
         }
