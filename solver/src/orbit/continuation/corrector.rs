@@ -2,6 +2,12 @@
 //! system (periodicity, phase condition, arclength) that reuses the previous
 //! point's Jacobian and forms a fresh one only when a step fails to halve
 //! the residual.
+//!
+//! A correction whose map leaves the admissible states (`c <= -1` inside
+//! the period, where `T(c)` is singular: the run blows up) is halved, at
+//! most [`MAX_HALVINGS`] times, as Newton–Picard's step control does
+//! (`crate::orbit::step_control`); a blow-up at the predictor itself, before
+//! any correction, is the caller's to answer (a shorter arclength step).
 
 use crate::error::{Error, Result};
 use crate::linalg::{Dense, Lu};
@@ -11,7 +17,7 @@ use crate::orbit::shooting::{
     close, evaluate, hss_origin, norm, state_at, steps_for, Converged, MapKind, ShootingOptions,
     Shot,
 };
-use crate::orbit::step_control::{floor_estimate, FLOOR_CEILING, FLOOR_FACTOR};
+use crate::orbit::step_control::{floor_estimate, FLOOR_CEILING, FLOOR_FACTOR, MAX_HALVINGS};
 use crate::orbit::symmetry::Basis;
 use crate::params::Params;
 use crate::scheme::tableau::ars443;
@@ -63,6 +69,10 @@ pub(super) fn correct(
     });
     let mut prev_res = f64::INFINITY;
     let mut tangent_maps = 0;
+    // The last correction: the point it started from, the full correction
+    // and the fraction of it taken; and how often it was halved.
+    let mut last: Option<(Point, Vec<f64>, f64)> = None;
+    let mut halvings = 0;
     for it in 0..opts.max_iterations {
         let (y, tau, pe) = (&z.0, z.1, z.2);
         let model = Model::new(Params { pe, ..base.clone() })?;
@@ -71,7 +81,20 @@ pub(super) fn correct(
         let period = tau * t_h;
         // Chord: a fresh tangent only without a Jacobian to reuse.
         let want = jac.is_none();
-        let ev = evaluate(&mut map, basis, &x, period, steps, want, kind)?;
+        let ev = match evaluate(&mut map, basis, &x, period, steps, want, kind) {
+            Ok(ev) => ev,
+            Err(Error::BlowUp { t_s, cause }) => match last.as_mut() {
+                Some((from, d, alpha)) if halvings < MAX_HALVINGS => {
+                    *alpha *= 0.5;
+                    halvings += 1;
+                    z = step_from(from, d, *alpha);
+                    continue;
+                }
+                _ => return Err(Error::BlowUp { t_s, cause }),
+            },
+            Err(e) => return Err(e),
+        };
+        halvings = 0;
         if ev.mb.is_some() {
             tangent_maps += 1;
         }
@@ -183,11 +206,9 @@ pub(super) fn correct(
         rhs.push(-ph);
         rhs.push(-ar);
         lu.as_ref().unwrap().solve_in_place(&mut rhs)?;
-        for (yi, d) in z.0.iter_mut().zip(&rhs[..m]) {
-            *yi += d;
-        }
-        z.1 += rhs[m];
-        z.2 += rhs[m + 1];
+        let from = z.clone();
+        z = step_from(&from, &rhs, 1.0);
+        last = Some((from, rhs, 1.0));
         if !(z.1.is_finite() && z.1 > 0.0 && z.2.is_finite()) {
             return Err(Error::Invalid("corrector diverged".into()));
         }
@@ -195,4 +216,21 @@ pub(super) fn correct(
     Err(Error::Invalid(format!(
         "corrector did not converge (residual {prev_res:.2e})"
     )))
+}
+
+/// A point `(y, τ, Pe)` of the bordered system.
+type Point = (Vec<f64>, f64, f64);
+
+/// The point `from + alpha d` (`d` the correction of `y`, then `τ` and Pe).
+fn step_from(from: &Point, d: &[f64], alpha: f64) -> Point {
+    let m = from.0.len();
+    (
+        from.0
+            .iter()
+            .zip(&d[..m])
+            .map(|(y, e)| y + alpha * e)
+            .collect(),
+        from.1 + alpha * d[m],
+        from.2 + alpha * d[m + 1],
+    )
 }

@@ -17,7 +17,10 @@
 //! `∂Φ/∂Pe`, with the new border rows) and forms a fresh one (one tangent
 //! map plus one map at `Pe + δ`) only when a step fails to halve the
 //! residual; so a point costs one tangent map (its monodromy, for
-//! the multipliers) plus a few plain maps. The antisymmetric branch closes
+//! the multipliers) plus a few plain maps. A correction whose map blows up
+//! (`c <= -1` inside the period) is halved, at most 8 times, as
+//! Newton–Picard's step control halves one (`crate::orbit::step_control`).
+//! The antisymmetric branch closes
 //! the reflected half-period map ([`super::Branch::map_kind`]). Step
 //! control: `Δs` grows by `growth` (default 1.5) after an easy corrector
 //! (the reused Jacobian sufficed, or a fresh one within 3 iterations), but
