@@ -59,6 +59,12 @@ pub struct CurveArgs {
     /// difference of the two.
     #[arg(long)]
     pub refine: bool,
+    /// Continue each whole branch down in Pe from the orbit a simulation
+    /// from the HSS reaches at this Pe (an attractor no branch from a Hopf
+    /// point reaches), to its first crossing of the unit circle, instead of
+    /// up from its Hopf point.
+    #[arg(long = "from-pe", allow_hyphen_values = true)]
+    pub from_pe: Option<f64>,
     /// With `--kind fold`: only the first fold along the branch from its
     /// Hopf point (the continuation stops there).
     #[arg(long = "first-fold")]
@@ -151,6 +157,14 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
             a.pe_min, a.pe_max
         )));
     }
+    if let Some(pe0) = a.from_pe {
+        if branch.is_none() || !(pe0.is_finite() && pe0 > a.pe_min && pe0 <= a.pe_max) {
+            return Err(bad(format!(
+                "--from-pe {pe0}: needs an orbit branch and a Pe in (pe-min, pe-max] = ({}, {}]",
+                a.pe_min, a.pe_max
+            )));
+        }
+    }
     if !(a.dt.is_finite() && a.dt > 0.0) {
         return Err(bad(format!("--dt {}: must be positive and finite", a.dt)));
     }
@@ -178,6 +192,7 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
     Ok(CurveSpec {
         kinds,
         branch,
+        from_pe: a.from_pe,
         gammas,
         pe_min: a.pe_min,
         pe_max: a.pe_max,

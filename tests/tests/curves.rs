@@ -21,6 +21,7 @@ fn args(kind: &str, orbit: &str, out: &std::path::Path) -> CurveArgs {
         dt: 0.05,
         refine: false,
         first_fold: false,
+        from_pe: None,
         jobs: Some(1),
         out: out.to_path_buf(),
     }
@@ -446,4 +447,55 @@ fn a_refined_first_fold_is_the_refined_whole_branch_s() {
 #[test]
 fn a_first_fold_passed_by_its_start_is_tracked_back() {
     tracked_agrees_with_whole("fold", "antisymmetric", true, 1e-6, 3.162277660168e-6);
+}
+
+/// The fast moving orbit's branch, continued down in Pe from the orbit a
+/// simulation from the HSS reaches at Pe 13 (γ 1e-5 kg/s, N 64: Fig. 3's
+/// resolution there), loses stability at a torus point. Its location (the
+/// Illinois bracket on `|μ| − 1` of the dense monodromy's multipliers) is
+/// checked against an independent computation of the multiplier: the
+/// leading antisymmetric Ritz value of Newton–Picard's subspace iteration
+/// at the orbit 0.02 above and below, which must lie inside and outside the
+/// unit circle (the modulus changes by about 0.03 over 0.02 in Pe, against
+/// the Ritz tolerance 1e-6 and the point's error 1e-6).
+#[test]
+fn the_fast_orbit_loses_stability_at_its_torus_point() {
+    use solver::orbit::leading::LeadingOptions;
+    use solver::orbit::shooting::ShootingOptions;
+    use solver::orbit::solve_leading;
+    let mut s = spec("torus,period_doubling", "antisymmetric", 13.0);
+    s.from_pe = Some(13.0);
+    let (rows, notes) = points_at(&s, 1e-5, 64, 0.05);
+    let r = rows
+        .first()
+        .unwrap_or_else(|| panic!("no point: {notes:?}"));
+    assert_eq!(
+        (r.kind, r.class),
+        ("torus", Symmetry::Antisymmetric),
+        "{r:?}"
+    );
+    assert!(r.pe > 11.0 && r.pe < 12.0, "{r:?}");
+    let seed = r.seed.as_ref().expect("a seed");
+    for (dpe, outside) in [(0.02, false), (-0.02, true)] {
+        let model = Model::new(Params {
+            gamma: 1e-5,
+            n: 64,
+            pe: r.pe + dpe,
+            ..Params::default()
+        })
+        .unwrap();
+        let o = solve_leading(
+            &model,
+            Branch::Antisymmetric,
+            &seed.x0,
+            seed.period_s,
+            &ShootingOptions::default(),
+            &LeadingOptions::default(),
+            None,
+        )
+        .unwrap();
+        let mu = o.lead(Symmetry::Antisymmetric).unwrap().multiplier.modulus;
+        eprintln!("Pe {:.6}: leading antisymmetric |μ| {mu:.6}", r.pe + dpe);
+        assert_eq!(mu > 1.0, outside, "Pe {}: |μ| {mu}", r.pe + dpe);
+    }
 }

@@ -2,7 +2,8 @@
 //! logarithmic grid, the Hopf points of the homogeneous steady state
 //! (`solver::stability::critical_pe`, both symmetry classes), or the points
 //! of one orbit branch continued in Pe from its Hopf point
-//! (`solver::orbit::continuation::continue_branch`) where a multiplier
+//! (`solver::orbit::continuation::continue_branch`), or down in Pe from the
+//! orbit a simulation reaches (`CurveSpec::from_pe`), where a multiplier
 //! leaves the unit circle (torus: a complex pair, period doubling: a real
 //! negative multiplier) or the branch turns in Pe (fold). Shared by
 //! `porodrop curve` and the `curves` target; one row a point (schema in
@@ -10,11 +11,14 @@
 
 use crate::figs::common::FigError;
 use solver::orbit::continuation::{
-    continue_branch_watching, ContinuationOptions, Crossing, Fold, Seed, Watch,
+    continue_branch_watching, continue_from_watching, BranchRun, ContinuationOptions, Crossing,
+    Fold, Known, Seed, Watch,
 };
+use solver::orbit::leading::LeadingOptions;
 use solver::orbit::shooting::ShootingOptions;
-use solver::orbit::Branch;
+use solver::orbit::{guess, solve_leading, Branch};
 use solver::stability::{critical_pe, Symmetry};
+use solver::Model;
 use solver::Params;
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -53,6 +57,13 @@ pub struct CurveSpec {
     pub kinds: Vec<CurveKind>,
     /// The orbit branch (`None`: the HSS, for Hopf points).
     pub branch: Option<Branch>,
+    /// Where a whole branch starts: `None`, at its Hopf point, continued up
+    /// in Pe; `Some(pe)`, at the orbit of the class that a simulation from
+    /// the HSS reaches at that Pe (an attractor, such as the fast moving
+    /// orbit of Fig. 3's upper regular band, that no branch from a Hopf
+    /// point reaches), continued down in Pe to its first crossing of the
+    /// unit circle, where it stops being an attractor.
+    pub from_pe: Option<f64>,
     /// The γ grid, ascending (kg/s).
     pub gammas: Vec<f64>,
     /// Lowest Pe of a point kept.
@@ -291,20 +302,24 @@ pub fn points_at(
         classes: [!folds; 2],
         folds,
         stop_at_fold: folds && spec.first_fold,
-        stop_at_crossing: false,
+        stop_at_crossing: spec.from_pe.is_some(),
     };
-    let run =
-        match continue_branch_watching(&p, branch, 0.0, spec.pe_max, &curve_options(dt_s), watch) {
-            Ok(r) => r,
-            Err(e) => {
-                notes.push(format!(
+    let opts = curve_options(dt_s);
+    let run = match spec.from_pe {
+        None => continue_branch_watching(&p, branch, 0.0, spec.pe_max, &opts, watch),
+        Some(pe0) => continue_down(&p, branch, pe0, spec.pe_min, &opts, watch),
+    };
+    let run = match run {
+        Ok(r) => r,
+        Err(e) => {
+            notes.push(format!(
                 "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range}: {e}",
                 spec.name(),
                 branch.name()
             ));
-                return (rows, notes);
-            }
-        };
+            return (rows, notes);
+        }
+    };
     if !folds {
         for u in &run.unlocated {
             notes.push(format!("γ = {gamma:e} kg/s, N {n}: {u}"));
@@ -336,15 +351,83 @@ pub fn points_at(
             .chain(run.folds.iter().map(|f| format!("fold at Pe {:.4}", f.pe)))
             .collect();
         notes.push(format!(
-            "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range} (Hopf point Pe {:.4}; continuation stopped: {}; events: {})",
+            "γ = {gamma:e} kg/s, N {n}: no {} point on the {} branch for Pe in {range} ({}; continuation stopped: {}; events: {})",
             spec.name(),
             branch.name(),
-            run.pe_hopf,
+            match spec.from_pe {
+                None => format!("Hopf point Pe {:.4}", run.pe_hopf),
+                Some(pe0) => format!("from the simulated orbit at Pe {pe0}"),
+            },
             run.stop,
             if seen.is_empty() { "none".to_string() } else { seen.join(", ") }
         ));
     }
     (rows, notes)
+}
+
+/// Simulated time of the approach from the HSS to the orbit a branch is
+/// continued down from (s; as `porodrop orbit`'s default `--t-max`).
+pub const APPROACH_S: f64 = 20_000.0;
+
+/// Pe step between the two orbits a branch is continued down from.
+const DOWN_STEP_PE: f64 = 0.05;
+
+/// The branch of `branch`'s class through the orbit a simulation from the
+/// HSS reaches at `pe0` (at most [`APPROACH_S`]), continued down in Pe from
+/// it and its neighbour `DOWN_STEP_PE` below (each shot by Newton–Picard), to
+/// `pe_min`, watching `watch`.
+fn continue_down(
+    p: &Params,
+    branch: Branch,
+    pe0: f64,
+    pe_min: f64,
+    opts: &ContinuationOptions,
+    watch: Watch,
+) -> solver::Result<BranchRun> {
+    let at = |pe: f64| Model::new(Params { pe, ..p.clone() });
+    let model = at(pe0)?;
+    let g = guess::from_simulation(&model, branch, opts.shooting.dt_s, APPROACH_S)?;
+    // Newton–Picard, which accepts an orbit at the round-off floor of its
+    // residual (at N 64 about 1e-9, above the tolerance; dense Newton
+    // stalls there).
+    let lopts = LeadingOptions::default();
+    let a = solve_leading(
+        &model,
+        branch,
+        &g.x,
+        g.period_s,
+        &opts.shooting,
+        &lopts,
+        None,
+    )?;
+    let pe_b = pe0 - DOWN_STEP_PE;
+    let b = solve_leading(
+        &at(pe_b)?,
+        branch,
+        &a.x0,
+        a.period_s,
+        &opts.shooting,
+        &lopts,
+        None,
+    )?;
+    continue_from_watching(
+        p,
+        branch,
+        Known {
+            pe: pe0,
+            x0: &a.x0,
+            period_s: a.period_s,
+        },
+        Known {
+            pe: pe_b,
+            x0: &b.x0,
+            period_s: b.period_s,
+        },
+        pe_min,
+        pe0,
+        opts,
+        watch,
+    )
 }
 
 /// The refined resolution of a curve at `n` nodes and step `dt_s`:

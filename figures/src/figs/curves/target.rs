@@ -34,22 +34,64 @@ use std::time::Instant;
 /// Target id.
 pub const ID: &str = "curves";
 
-/// Nodes of the curves (their points refined at `N + 16`).
+/// Nodes of the curves from Hopf points (their points refined at `N + 16`).
 pub const N: usize = 32;
 
 /// Target step of the curves' period maps (s; their points refined at half).
 pub const DT_S: f64 = 0.05;
 
-/// The curves computed: kinds and branch (`None`: the HSS). The symmetric
-/// orbit's torus and period-doubling points are traced together, as the
-/// crossings of one branch (one whole branch a γ serves both).
-pub const CURVES: [(&[CurveKind], Option<Branch>); 3] = [
-    (&[CurveKind::Hopf], None),
-    (
-        &[CurveKind::Torus, CurveKind::PeriodDoubling],
-        Some(Branch::Symmetric),
-    ),
-    (&[CurveKind::Fold], Some(Branch::Antisymmetric)),
+/// One curve of the target.
+#[derive(Debug, Clone, Copy)]
+pub struct Curve {
+    /// Its kinds.
+    pub kinds: &'static [CurveKind],
+    /// Its branch (`None`: the HSS).
+    pub branch: Option<Branch>,
+    /// Where its whole branches start (`CurveSpec::from_pe`).
+    pub from_pe: Option<f64>,
+    /// Its nodes.
+    pub n: usize,
+    /// Its γ rows: Fig. 3's up to this friction (kg/s).
+    pub gamma_max: f64,
+}
+
+/// The curves computed. The symmetric orbit's torus and period-doubling
+/// points are traced together, as the crossings of one branch (one whole
+/// branch a γ serves both). The fast moving orbit of Fig. 3's upper regular
+/// band (period about 26 s at Pe 12) is on no branch from a Hopf point: its
+/// branch is continued down from the orbit a simulation reaches at Pe 13,
+/// Fig. 3's top, to where it stops being an attractor; at `N` 64, Fig. 3's
+/// resolution above Pe 10, over the rows where that band is (γ ≤ 5e-5
+/// kg/s).
+pub const CURVES: [Curve; 4] = [
+    Curve {
+        kinds: &[CurveKind::Hopf],
+        branch: None,
+        from_pe: None,
+        n: N,
+        gamma_max: f64::INFINITY,
+    },
+    Curve {
+        kinds: &[CurveKind::Torus, CurveKind::PeriodDoubling],
+        branch: Some(Branch::Symmetric),
+        from_pe: None,
+        n: N,
+        gamma_max: f64::INFINITY,
+    },
+    Curve {
+        kinds: &[CurveKind::Fold],
+        branch: Some(Branch::Antisymmetric),
+        from_pe: None,
+        n: N,
+        gamma_max: f64::INFINITY,
+    },
+    Curve {
+        kinds: &[CurveKind::Torus, CurveKind::PeriodDoubling],
+        branch: Some(Branch::Antisymmetric),
+        from_pe: Some(13.0),
+        n: 64,
+        gamma_max: 5e-5,
+    },
 ];
 
 /// A whole branch at least every this many γ of a traced curve (a check
@@ -57,7 +99,7 @@ pub const CURVES: [(&[CurveKind], Option<Branch>); 3] = [
 pub const WHOLE_EVERY: usize = 6;
 
 /// The spec of one curve over Fig. 3's γ rows.
-pub fn spec(kinds: &[CurveKind], branch: Option<Branch>, cfg: &Fig3Config) -> CurveSpec {
+pub fn spec(c: &Curve, cfg: &Fig3Config) -> CurveSpec {
     let mut gammas: Vec<f64> = cfg
         .grid
         .gamma_kg_s
@@ -65,15 +107,17 @@ pub fn spec(kinds: &[CurveKind], branch: Option<Branch>, cfg: &Fig3Config) -> Cu
         .chain(&cfg.grid.beyond_paper_gamma_kg_s)
         .copied()
         .collect();
+    gammas.retain(|&g| g <= c.gamma_max);
     gammas.sort_by(f64::total_cmp);
     gammas.dedup();
     CurveSpec {
-        kinds: kinds.to_vec(),
-        branch,
+        kinds: c.kinds.to_vec(),
+        branch: c.branch,
+        from_pe: c.from_pe,
         gammas,
         pe_min: cfg.grid.pe_min,
         pe_max: cfg.grid.pe_max,
-        n: N,
+        n: c.n,
         dt_s: DT_S,
         refine: true,
         first_fold: true,
@@ -90,9 +134,10 @@ type Traced = (Vec<CurveRow>, Vec<String>, bool);
 /// whole-branch spacing; [`crate::revision::key`] covers the source).
 fn key(s: &CurveSpec) -> String {
     let text = format!(
-        "{:?} {:?} {:?} {} {} {} {} {:?} {} {WHOLE_EVERY}",
+        "{:?} {:?} {:?} {:?} {} {} {} {} {:?} {} {WHOLE_EVERY}",
         s.kinds,
         s.branch,
+        s.from_pe,
         s.gammas,
         s.pe_min,
         s.pe_max,
@@ -144,7 +189,7 @@ fn one(s: &CurveSpec, force: bool) -> Result<Traced, FigError> {
 /// Build the target (Fig. 3's cells must exist: `cargo xtask fig3`).
 pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let cfg = Fig3Config::load()?;
-    let specs: Vec<CurveSpec> = CURVES.iter().map(|&(k, b)| spec(k, b, &cfg)).collect();
+    let specs: Vec<CurveSpec> = CURVES.iter().map(|c| spec(c, &cfg)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(ctx.jobs)
         .build()
@@ -196,7 +241,14 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
         ("porodrop.figure".to_string(), ID.to_string()),
         ("porodrop.version".into(), env!("CARGO_PKG_VERSION").into()),
         ("porodrop.git_commit".into(), git_commit()),
-        ("porodrop.n".into(), N.to_string()),
+        (
+            "porodrop.n".into(),
+            CURVES
+                .iter()
+                .map(|c| c.n.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
         ("porodrop.dt_s".into(), DT_S.to_string()),
         ("porodrop.refine".into(), "true".into()),
     ];
@@ -226,11 +278,18 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let mut m = summary_of(&numbers);
     m.insert("points".into(), serde_json::json!(counts));
     m.insert("notes".into(), serde_json::json!(notes));
-    let (n2, dt2) = refined(N, DT_S);
-    m.insert(
-        "resolution".into(),
-        serde_json::json!({"n": N, "dt_s": DT_S, "refined_n": n2, "refined_dt_s": dt2}),
-    );
+    let resolution: Vec<serde_json::Value> = CURVES
+        .iter()
+        .map(|c| {
+            let (n2, dt2) = refined(c.n, DT_S);
+            serde_json::json!({
+                "kinds": c.kinds.iter().map(|k| k.name()).collect::<Vec<_>>(),
+                "orbit": c.branch.map_or("hss", |b| b.name()),
+                "n": c.n, "dt_s": DT_S, "refined_n": n2, "refined_dt_s": dt2,
+            })
+        })
+        .collect();
+    m.insert("resolution".into(), serde_json::json!(resolution));
     m.insert("wall_s".into(), serde_json::json!(wall));
     write_summary(&sum, &m)?;
     paths.push(sum);

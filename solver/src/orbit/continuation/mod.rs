@@ -72,7 +72,8 @@ mod types;
 pub use events::CROSSING_TOL_PE;
 pub use fold::{real_multiplier_nearest_one, FOLD_S_TOL};
 pub use start::{
-    continue_branch, continue_branch_until, continue_branch_watching, continue_from, hopf_mode,
+    continue_branch, continue_branch_until, continue_branch_watching, continue_from,
+    continue_from_watching, hopf_mode,
 };
 pub use track::{track_event, TrackOptions};
 pub use types::{

@@ -162,6 +162,23 @@ pub fn continue_from(
     opts: &ContinuationOptions,
     stop_at_fold: bool,
 ) -> Result<BranchRun> {
+    let watch = Watch::branch(stop_at_fold);
+    continue_from_watching(base, branch, a, b, pe_min, pe_max, opts, watch)
+}
+
+/// [`continue_from`] watching only what `watch` asks for (the crossings of
+/// some classes, folds or not) and stopping where it says.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_from_watching(
+    base: &Params,
+    branch: Branch,
+    a: Known,
+    b: Known,
+    pe_min: f64,
+    pe_max: f64,
+    opts: &ContinuationOptions,
+    watch: Watch,
+) -> Result<BranchRun> {
     let model_b = Model::new(Params {
         pe: b.pe,
         ..base.clone()
@@ -197,14 +214,6 @@ pub fn continue_from(
     };
     Ok(BranchRun::without_hopf(
         branch,
-        march(
-            base,
-            branch,
-            start,
-            pe_min,
-            pe_max,
-            opts,
-            Watch::branch(stop_at_fold),
-        )?,
+        march(base, branch, start, pe_min, pe_max, opts, watch)?,
     ))
 }
