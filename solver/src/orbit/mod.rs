@@ -26,6 +26,7 @@
 //! order: at Pe 6 the period moves by 1.8e-5 s and the leading multipliers
 //! by ≤ 4e-6 from step 0.05 s to 0.025 s; see `tests/tests/orbit_floquet.rs`).
 
+mod closing;
 pub mod continuation;
 pub mod floquet;
 pub mod guess;

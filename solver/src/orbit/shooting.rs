@@ -32,30 +32,13 @@
 //! is only recomputed when the residual did not fall by a factor 10 or is
 //! near convergence (chord steps in between).
 
+pub(super) use super::closing::norm;
+pub use super::closing::{close_map, MapKind};
 use super::period_map::FlowMap;
 use super::step_control::{floor_estimate, FLOOR_CEILING, FLOOR_FACTOR};
-use super::symmetry::{reflect, Basis};
+use super::symmetry::Basis;
 use crate::error::{Error, Result};
 use crate::linalg::{Dense, Lu};
-
-/// The map whose fixed point the shooting seeks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MapKind {
-    /// The period map `Φ_T`.
-    Period,
-    /// The reflected half-period map `R Φ_{T/2}` (antisymmetric orbits).
-    HalfReflected,
-}
-
-impl MapKind {
-    /// Fraction of the period the map covers (`∂map/∂T = fraction · F`).
-    pub fn fraction(self) -> f64 {
-        match self {
-            MapKind::Period => 1.0,
-            MapKind::HalfReflected => 0.5,
-        }
-    }
-}
 
 /// Settings of the shooting.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,10 +89,6 @@ pub struct Shot {
     pub x_half: Vec<f64>,
 }
 
-pub(super) fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|a| a * a).sum::<f64>().sqrt()
-}
-
 /// One map evaluation: the map's image of `x` and, if asked, `Bᵀ (DP) B`
 /// of the map `P` (period or reflected half-period map); plus the traces
 /// over the full period.
@@ -119,50 +98,6 @@ pub(super) struct Eval {
     pub(super) position: Vec<f64>,
     pub(super) c_left: Vec<f64>,
     pub(super) half: Vec<f64>,
-}
-
-/// Apply the map `P` of `kind` to `x` in place: `steps` steps of
-/// `period_s / steps` for [`MapKind::Period`]; `steps / 2` of them, then the
-/// reflection `R`, for [`MapKind::HalfReflected`] (`steps` even). With
-/// `tangent = (block, m)` the `m` column-major `2N` columns become
-/// `DP · block` (reflected too). `observe(k, state)` sees every step's state
-/// before the reflection. The one closing map of the shooting, the
-/// Newton–Picard passes, their step control and the sensitivity study.
-pub fn close_map<F>(
-    map: &mut FlowMap,
-    x: &mut Vec<f64>,
-    period_s: f64,
-    steps: usize,
-    kind: MapKind,
-    mut tangent: Option<(&mut [f64], usize)>,
-    observe: F,
-) -> Result<()>
-where
-    F: FnMut(usize, &[f64]),
-{
-    let n2 = x.len();
-    let h = period_s / steps as f64;
-    let taken = match kind {
-        MapKind::Period => steps,
-        MapKind::HalfReflected => steps / 2,
-    };
-    map.advance(
-        x,
-        h,
-        taken,
-        tangent.as_mut().map(|(b, m)| (&mut **b, *m)),
-        observe,
-    )?;
-    if kind == MapKind::HalfReflected {
-        *x = reflect(x);
-        if let Some((block, _)) = tangent {
-            for col in block.chunks_exact_mut(n2) {
-                let r = reflect(col);
-                col.copy_from_slice(&r);
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Evaluate the map of `kind` at `x` (period `period` s in `steps` steps,

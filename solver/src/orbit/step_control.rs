@@ -43,8 +43,8 @@
 //!   the estimate ([`super::LeadingOrbit::floor`]); never a silently looser
 //!   tolerance.
 
+use super::closing::{close_map, norm, MapKind};
 use super::period_map::FlowMap;
-use super::shooting::{close_map, norm, MapKind};
 use super::symmetry::Basis;
 use crate::error::{Error, Result};
 
