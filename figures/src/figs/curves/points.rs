@@ -387,9 +387,8 @@ fn continue_down(
     let at = |pe: f64| Model::new(Params { pe, ..p.clone() });
     let model = at(pe0)?;
     let g = guess::from_simulation(&model, branch, opts.shooting.dt_s, APPROACH_S)?;
-    // Newton–Picard, which accepts an orbit at the round-off floor of its
-    // residual (at N 64 about 1e-9, above the tolerance; dense Newton
-    // stalls there).
+    // Newton–Picard: the two start orbits need no full tangent (the
+    // continuation forms its own Jacobian at its first step).
     let lopts = LeadingOptions::default();
     let a = solve_leading(
         &model,

@@ -5,12 +5,15 @@
 //! - `torus` and `period_doubling`, `symmetric`: where the symmetric orbit's
 //!   multipliers cross the unit circle (its stability window);
 //! - `fold`, `antisymmetric`: the first fold of the moving orbit's branch
-//!   from its Hopf point, where it first turns back in Pe.
+//!   from its Hopf point, where it first turns back in Pe;
+//! - `torus` and `period_doubling`, `antisymmetric`, from Pe 13: where the
+//!   fast moving orbit of the upper regular band stops being an attractor
+//!   (its branch continued down from the orbit a simulation reaches there).
 //!
 //! Each orbit curve is traced in γ by tracking ([`super::chain`]) at
-//! `N` 32, dt 0.05 s, and each of its points is followed from its own orbit
-//! to `N` 48, dt 0.025 s at the same γ; a point's `pe_error` is the
-//! difference of the two. Each curve is cached as Parquet under
+//! `N` 32 (the fast orbit's at 64), dt 0.05 s, and each of its points is
+//! followed from its own orbit to `N + 16`, dt 0.025 s at the same γ; a
+//! point's `pe_error` is the difference of the two. Each curve is cached as Parquet under
 //! `data/cache/curves-<key>.parquet`, keyed by [`crate::revision::key`] of
 //! its spec (which covers the source). Written: `data/curves/curves.parquet`
 //! (schema in `data/README.md`), `summary.json` (points per curve, the notes
