@@ -37,8 +37,9 @@ pub const ATTRACTORS_STEM: &str = "curves_over_attractors";
 /// Size of the curves over Fig. 3 (px).
 pub const SIZE_FIG3: (u32, u32) = (1500, 950);
 
-/// Size of the curves over the attractor map (px).
-pub const SIZE_ATTRACTORS: (u32, u32) = (1500, 1000);
+/// Size of the curves over the attractor map (px; taller than Fig. 3's, for
+/// the legend of markers and lines).
+pub const SIZE_ATTRACTORS: (u32, u32) = (1500, 1100);
 
 /// One connected piece of a curve: its points `(γ kg/s, Pe)`, ascending in γ.
 #[derive(Debug, Clone, PartialEq)]
