@@ -35,7 +35,7 @@
 pub(super) use super::closing::norm;
 pub use super::closing::{close_map, MapKind};
 use super::period_map::FlowMap;
-use super::step_control::{floor_estimate, FLOOR_CEILING, FLOOR_FACTOR};
+use super::step_control::{at_floor, floor_estimate};
 use super::symmetry::Basis;
 use crate::error::{Error, Result};
 use crate::linalg::{Dense, Lu};
@@ -303,15 +303,12 @@ pub fn shoot_with(
             );
         }
         // Near the tolerance, a step that did not halve the residual may
-        // have met its round-off floor (`step_control`: at N 64, dt 0.05 s
-        // the period's round-off alone moves it by ~1e-9): accepted there,
-        // never above `FLOOR_CEILING` times the tolerance, as the
-        // continuation's corrector accepts it.
-        let at_floor = res > opts.tol
-            && res <= FLOOR_CEILING * opts.tol
-            && res > 0.5 * prev_res
-            && res <= FLOOR_FACTOR * floor_estimate(map, basis, &x, period, steps, kind, norm(&y))?;
-        if res <= opts.tol || at_floor {
+        // have met its round-off floor (at N 64, dt 0.05 s the period's
+        // round-off alone moves it by ~1e-9): `step_control::at_floor`.
+        let floor = at_floor(res, prev_res, opts.tol, || {
+            floor_estimate(map, basis, &x, period, steps, kind, norm(&y))
+        })?;
+        if res <= opts.tol || floor {
             let c = Converged {
                 x,
                 period,

@@ -165,6 +165,24 @@ pub fn floor_estimate(
     Ok(floor / y_norm.max(f64::MIN_POSITIVE))
 }
 
+/// Whether a relative residual `res` that did not halve since `prev_res`
+/// is accepted at its round-off floor: above the tolerance `tol` but at most
+/// [`FLOOR_CEILING`] times it, and at most [`FLOOR_FACTOR`] times the floor
+/// estimate `floor()` (module docs; evaluated only when the other tests
+/// pass, it costs four plain maps). Shared by dense Newton shooting and the
+/// continuation's corrector.
+pub fn at_floor(
+    res: f64,
+    prev_res: f64,
+    tol: f64,
+    floor: impl FnOnce() -> Result<f64>,
+) -> Result<bool> {
+    if !(res > tol && res <= FLOOR_CEILING * tol && res > 0.5 * prev_res) {
+        return Ok(false);
+    }
+    Ok(res <= FLOOR_FACTOR * floor()?)
+}
+
 /// Whether the residual history (one entry per pass, at accepted points)
 /// has stalled: none of the last [`STALL`] is below half the best before.
 pub fn stalled(history: &[f64]) -> bool {

@@ -17,7 +17,7 @@ use crate::orbit::shooting::{
     close, evaluate, hss_origin, norm, state_at, steps_for, Converged, MapKind, ShootingOptions,
     Shot,
 };
-use crate::orbit::step_control::{floor_estimate, FLOOR_CEILING, FLOOR_FACTOR, MAX_HALVINGS};
+use crate::orbit::step_control::{at_floor, floor_estimate, MAX_HALVINGS};
 use crate::orbit::symmetry::Basis;
 use crate::params::Params;
 use crate::scheme::tableau::ars443;
@@ -116,18 +116,15 @@ pub(super) fn correct(
             - ds;
         let res = norm(&r) / norm(y).max(f64::MIN_POSITIVE);
         // Near the tolerance, a step that did not halve the residual may
-        // have met its round-off floor (`step_control`; at N 64 the period's
-        // round-off alone moves it by ~1e-9): accepted there, never above
-        // `FLOOR_CEILING` times the tolerance.
-        let at_floor = res > opts.tol
-            && res <= FLOOR_CEILING * opts.tol
-            && res > 0.5 * prev_res
-            && ph.abs() < 1e-8
-            && ar.abs() < 1e-8
-            && res
-                <= FLOOR_FACTOR
-                    * floor_estimate(&mut map, basis, &x, period, steps, kind, norm(y))?;
-        if (res <= opts.tol || at_floor) && ph.abs() < 1e-8 && ar.abs() < 1e-8 {
+        // have met its round-off floor (at N 64 the period's round-off alone
+        // moves it by ~1e-9): `step_control::at_floor`, once the phase and
+        // arclength rows hold.
+        let borders = ph.abs() < 1e-8 && ar.abs() < 1e-8;
+        let floor = borders
+            && at_floor(res, prev_res, opts.tol, || {
+                floor_estimate(&mut map, basis, &x, period, steps, kind, norm(y))
+            })?;
+        if (res <= opts.tol || floor) && borders {
             let c = Converged {
                 x,
                 period,
