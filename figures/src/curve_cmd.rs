@@ -15,6 +15,7 @@ pub use crate::figs::curves::points::{
     crossing_kind, curve_frame, curve_options, gamma_grid, points_at, refine_rows, CurveKind,
     CurveRow, CurveSpec,
 };
+use crate::figs::curves::read::kind_of;
 use solver::orbit::Branch;
 use solver::Params;
 use std::path::PathBuf;
@@ -86,17 +87,11 @@ fn bad(msg: String) -> FigError {
 pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
     let mut kinds = Vec::new();
     for k in a.kind.split(',').map(str::trim) {
-        let kind = match k {
-            "hopf" => CurveKind::Hopf,
-            "torus" => CurveKind::Torus,
-            "period_doubling" => CurveKind::PeriodDoubling,
-            "fold" => CurveKind::Fold,
-            k => {
-                return Err(bad(format!(
-                    "--kind {k}: unknown (known: hopf, torus, period_doubling, fold)"
-                )))
-            }
-        };
+        let kind = kind_of(k).ok_or_else(|| {
+            bad(format!(
+                "--kind {k}: unknown (known: hopf, torus, period_doubling, fold)"
+            ))
+        })?;
         if !kinds.contains(&kind) {
             kinds.push(kind);
         }
