@@ -247,6 +247,20 @@ fn bad_input_is_refused_and_writes_nothing() {
         ),
         (args("torus,saddle", "symmetric", &out), "--kind saddle"),
         (
+            CurveArgs {
+                from_pe: Some(13.0),
+                ..args("hopf", "hss", &out)
+            },
+            "--from-pe 13: needs an orbit branch",
+        ),
+        (
+            CurveArgs {
+                from_pe: Some(3.0),
+                ..args("torus", "antisymmetric", &out)
+            },
+            "--from-pe 3: needs an orbit branch and a Pe in (pe-min, pe-max]",
+        ),
+        (
             args("torus,period_doubling", "hss", &out),
             "--kind torus,period_doubling --orbit hss",
         ),
