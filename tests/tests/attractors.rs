@@ -11,7 +11,7 @@
 //! 0.05 to 0.025, `orbit_floquet.rs`, so ≲ 8 · 4.6e-6 at dt 0.1) and of
 //! ~1e-4 from N 32 to 48. The leading multipliers' error estimates (≤ 1e-6,
 //! `mu_tol`) are far below that margin. The orbit test costs ~3 s (Newton–
-//! Picard with leading multipliers, `figures/src/figs/attractors/orbits.rs`).
+//! Picard with leading multipliers, `figures/src/figs/attractors/orbits/`).
 
 use figures::figs::attractors::orbits::{row_class, RowCell, Status};
 use figures::figs::attractors::verdict::{verdict, Verdict};
@@ -504,4 +504,92 @@ fn the_antisymmetric_branch_at_gamma_0_ends_at_a_fold_below_pe_9() {
         })
         .unwrap();
     assert!(nearest.im == 0.0 && nearest.re > 0.0, "{nearest:?}");
+}
+
+/// The row's descent (`orbits/descend.rs`) at γ 1e-5 kg/s, Fig. 3's N 64 band
+/// (dt 0.05 s): at Pe 11.5 (irregular in Fig. 3) the row has no chain from
+/// below, and the restart there does not reach the fast moving orbit of the
+/// upper regular band; at Pe 12 (regular) the simulated approach finds it,
+/// and continued down it is a stable orbit at Pe 11.5 too (its torus point,
+/// where it stops attracting, is at Pe 11.35 ± 0.04: the `curves` target's
+/// fourth curve). So the cell's antisymmetric entry is that stable orbit,
+/// found by the descent.
+///
+/// Checked independently of its multipliers: a run seeded on the orbit,
+/// its deviation from the HSS scaled by 1 + ε (ε 1e-2, as the `[persistence]`
+/// probe), returns to it. The half-amplitude of `X(0, t)` over the last
+/// period-long window after 2000 s is within ε/10 of the orbit's, where the
+/// leading multiplier predicts a relative deviation of about ε e^{-2000/τ}
+/// (τ = T / (-ln|μ_1|), below 1e2 s at |μ_1| ≤ 0.8: ε · 2e-9); an unstable
+/// orbit's deviation would grow from ε instead. About 20 s.
+#[test]
+fn a_restart_continued_down_the_row_finds_the_fast_orbit_the_chain_misses() {
+    use solver::orbit::period_map::FlowMap;
+    use solver::scheme::tableau::ars443;
+    let gamma = 1e-5;
+    let cells: Vec<RowCell> = [(11.5, false), (12.0, true)]
+        .iter()
+        .map(|&(pe, regular)| RowCell {
+            pe,
+            n: 64,
+            dt_s: 0.05,
+            unstable: true,
+            regular,
+        })
+        .collect();
+    let nw = figures::figs::attractors::Config::load().unwrap().orbit;
+    let anti = row_class(gamma, Branch::Antisymmetric, &cells, &nw);
+    assert_eq!(anti[1].status, Status::Stable, "{}", anti[1].reason);
+    assert_eq!(anti[1].seed, "simulation");
+    let o = &anti[0];
+    assert_eq!(o.status, Status::Stable, "{}", o.reason);
+    assert!(
+        o.reason
+            .starts_with("continued down from the orbit at Pe 12 (simulation)"),
+        "{}",
+        o.reason
+    );
+    // The fast orbit: period about 27 s, not the slow moving orbit's ~48 s.
+    let t = o.period_s.unwrap();
+    assert!((25.0..30.0).contains(&t), "period {t}");
+    let mu1 = o.mu_sym.unwrap().max(o.mu_anti.unwrap());
+    let tau = t / -mu1.ln();
+    assert!(tau < 2000.0 / 15.0, "τ {tau} s (|μ_1| {mu1})");
+    // The seeded run.
+    let eps = 1e-2;
+    let model = solver::Model::new(solver::Params {
+        gamma,
+        pe: 11.5,
+        n: 64,
+        ..solver::Params::default()
+    })
+    .unwrap();
+    let (n, c0) = (model.n(), model.params.c0);
+    let mut x: Vec<f64> =
+        o.x0.as_ref()
+            .unwrap()
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let base = if i < n { 0.0 } else { c0 };
+                base + (1.0 + eps) * (v - base)
+            })
+            .collect();
+    let dt = 0.05;
+    let mut map = FlowMap::new(&model, ars443()).unwrap();
+    map.advance(&mut x, dt, (2000.0 / dt) as usize, None, |_, _| {})
+        .unwrap();
+    let (mut lo, mut hi) = (x[0], x[0]);
+    map.advance(&mut x, dt, (t / dt).ceil() as usize, None, |_, s| {
+        lo = lo.min(s[0]);
+        hi = hi.max(s[0]);
+    })
+    .unwrap();
+    let a_orbit = o.position_amplitude_um.unwrap();
+    let dev = (0.5 * (hi - lo) - a_orbit).abs() / a_orbit;
+    assert!(
+        dev < eps / 10.0,
+        "seeded run's half-amplitude {} µm against the orbit's {a_orbit} µm",
+        0.5 * (hi - lo)
+    );
 }

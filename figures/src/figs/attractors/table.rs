@@ -253,7 +253,7 @@ pub fn switch_entry(r: &Row) -> Value {
 
 /// A cell whose verdict is `not_found`: per class not found, its status,
 /// the computed conditioning of the nearest orbit (the reason's last part,
-/// `orbits.rs`) and the first guess's error.
+/// `orbits/row.rs`) and the first guess's error.
 pub fn not_found_entry(r: &Row) -> Value {
     let class = |c: &ClassOrbit| {
         let parts: Vec<&str> = c.reason.split("; ").collect();

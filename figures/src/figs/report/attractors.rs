@@ -301,7 +301,7 @@ fn folds(out: &mut String, s: &serde_json::Value) {
     let _ = writeln!(
         out,
         "**Branches that end at a fold** ({} class-cells `beyond_fold`; \
-         `figures/src/figs/attractors/orbits.rs`, guess `arclength`): where \
+         `figures/src/figs/attractors/orbits/arclength.rs`, guess `arclength`): where \
          Newton–Picard failed from the row's neighbours, pseudo-arclength \
          continuation from the last two orbits found (`solver::orbit::continuation::continue_from`) \
          shows the branch turning back in Pe: a saddle-node of periodic orbits, \

@@ -8,6 +8,7 @@ use solver::orbit::{solve_leading, Branch, LeadingOrbit};
 use solver::Model;
 
 /// The last converged orbits of a chain.
+#[derive(Clone)]
 pub(super) struct Prev {
     /// Péclet number.
     pub(super) pe: f64,

@@ -52,6 +52,17 @@
 //! coexisting with the unstable one) is kept, with the unstable one's period
 //! in its `reason`, and the chain follows it.
 //!
+//! **Descent** ([`descend`]). Every chain start of the row (an orbit found by
+//! `simulation` or `hopf_continuation`) is then continued *down* in Pe by
+//! the chain guesses and `bridged`, cell by cell, while its orbit attracts.
+//! An orbit a restart finds can lie on another branch than the chain's
+//! from below (the fast moving orbit of Fig. 3's upper regular band is on no
+//! branch from a Hopf point): where the chain from below has no stable
+//! orbit, the descent's stable one is the cell's entry. The descent stops
+//! where it meets the chain from below (the same orbit), where its orbit
+//! stops attracting (that cell keeps the unstable orbit if it had none) and
+//! where its guesses fail.
+//!
 //! A cell where all fail is `no_convergence`, its reason lists each guess's
 //! error (with Newton's last residual); the next cell tries its neighbours
 //! (the last orbit found) and then restarts. The restarts are budgeted per
@@ -73,16 +84,19 @@
 //! Parts: `types` (cells, settings, what was found), `cell` (the chain and
 //! what one cell's solve works from), `guesses` (the guesses from the chain
 //! and the chain starts), `arclength` (the continuation guess and the
-//! fold), `entry` (a found orbit's row entry and stability verdict) and
-//! `row` (the cells of a row in order, with the budget of restarts).
+//! fold), `entry` (a found orbit's row entry and stability verdict),
+//! `row` (the cells of a row in order, with the budget of restarts) and
+//! `descend` (the chain starts continued down).
 
 mod arclength;
 mod cell;
+mod descend;
 mod entry;
 mod guesses;
 mod row;
 mod types;
 
+pub use descend::SAME_ORBIT_PERIOD;
 pub use entry::same_map_dt;
 pub use row::row_class;
 pub use types::{ClassOrbit, Newton, RowCell, Status};

@@ -4,6 +4,7 @@
 
 use super::arclength::{arclength, Arclength, Fold};
 use super::cell::{CellCtx, Prev};
+use super::descend::{descend, Start};
 use super::entry::found;
 use super::guesses::{bridged, chain_guesses, from_hopf, from_simulation};
 use super::types::{params, ClassOrbit, Newton, RowCell, Status};
@@ -156,14 +157,17 @@ fn solve_cell(cx: &CellCtx, pe_hopf: f64, budget: &mut Budget, fold: &mut Option
     }
 }
 
-/// The orbits of `branch` at every cell of one γ row (`cells` sorted by Pe).
+/// The orbits of `branch` at every cell of one γ row (`cells` sorted by Pe):
+/// the chain up from the Hopf point, then every chain start continued down
+/// ([`super::descend`]).
 pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> Vec<ClassOrbit> {
     let mut out = Vec::with_capacity(cells.len());
+    let mut starts: Vec<Start> = Vec::new();
     let mut chain: Vec<Prev> = Vec::new();
     let mut hopf: Vec<(usize, Option<f64>)> = Vec::new();
     let mut budget = Budget::default();
     let mut fold: Option<Fold> = None;
-    for cell in cells {
+    for (at, cell) in cells.iter().enumerate() {
         if !cell.unstable {
             out.push(ClassOrbit::missing(
                 Status::NotComputed,
@@ -222,7 +226,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
         match got {
             Outcome::Found(o, how) => {
                 let mut entry = found(&model, &o, how, nw);
-                let mut o = o;
+                let (mut o, mut how) = (o, how);
                 // At a Fig. 3 regular cell the run moves on a stable cycle:
                 // where the row's branch gave an unstable orbit, the simulated
                 // approach looks for that attractor (another branch; it
@@ -243,6 +247,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                                 ..e2
                             };
                             o = o2;
+                            how = "simulation";
                         }
                     }
                 }
@@ -250,7 +255,15 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                 if chain.last().is_some_and(|p| p.n != cell.n) {
                     chain.clear();
                 }
-                chain.push(Prev::of(cell, o));
+                let prev = Prev::of(cell, o);
+                if matches!(how, "simulation" | "hopf_continuation") {
+                    starts.push(Start {
+                        at,
+                        orbit: prev.clone(),
+                        how,
+                    });
+                }
+                chain.push(prev);
                 if chain.len() > 2 {
                     chain.remove(0);
                 }
@@ -274,6 +287,9 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                 ))
             }
         }
+    }
+    for start in starts {
+        descend(gamma, branch, cells, start, &mut out, nw);
     }
     out
 }

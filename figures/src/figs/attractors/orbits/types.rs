@@ -46,7 +46,9 @@ pub struct ClassOrbit {
     /// What was found.
     pub status: Status,
     /// Why not found (empty when found; for a stable orbit kept over the
-    /// row's unstable one, that one's period).
+    /// row's unstable one, that one's period; for an orbit the row's descent
+    /// found, where it was continued down from and what the chain from below
+    /// had; for a stable orbit beside another, the other's period).
     pub reason: String,
     /// The guess Newton converged from: `extrapolated`, `neighbour`,
     /// `regridded`, `bridged`, `simulation`, `arclength`, `hopf_continuation`.
