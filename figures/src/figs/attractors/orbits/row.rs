@@ -72,15 +72,37 @@ enum Outcome {
     Failed(String),
 }
 
-/// Solve one cell from the guesses in order (module docs). `fold` is the
-/// fold of this class's branch found along the row so far: where it lies
-/// below the cell's Pe at the cell's `N` and the chain has not moved since,
-/// the guesses from the chain (which follow that branch) are not tried.
-fn solve_cell(cx: &CellCtx, pe_hopf: f64, budget: &mut Budget, fold: &mut Option<Fold>) -> Outcome {
+/// The nodes of the row's band at `pe`: those of the last cell at or below
+/// it (the first cell's below the row).
+fn band_at(cells: &[RowCell], pe: f64) -> usize {
+    cells
+        .iter()
+        .take_while(|c| c.pe <= pe)
+        .last()
+        .or(cells.first())
+        .map_or(0, |c| c.n)
+}
+
+/// Solve one cell of `cells` from the guesses in order (module docs).
+/// `fold` is the fold of this class's branch found along the row so far:
+/// where it lies below the cell's Pe and the chain has not moved since, the
+/// guesses from the chain (which follow that branch) are not tried. The
+/// fold counts where it was computed at the resolution of its own Pe's band
+/// (as Fig. 3 resolves each Pe by its band): then also for the cells of a
+/// finer band above it, without continuing the branch again at their `N`.
+fn solve_cell(
+    cx: &CellCtx,
+    cells: &[RowCell],
+    pe_hopf: f64,
+    budget: &mut Budget,
+    fold: &mut Option<Fold>,
+) -> Outcome {
     let (cell, chain) = (cx.cell, cx.chain);
     let mut errors = Vec::new();
     let known_fold = fold.filter(|f| {
-        f.n == cell.n && f.pe < cell.pe && chain.last().is_some_and(|p| p.pe == f.from_pe)
+        (f.n == cell.n || f.n == band_at(cells, f.pe))
+            && f.pe < cell.pe
+            && chain.last().is_some_and(|p| p.pe == f.from_pe)
     });
     if let Some(f) = known_fold {
         errors.push(format!(
@@ -208,7 +230,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
             chain: &chain,
             nw,
         };
-        let got = solve_cell(&cx, pe_h, &mut budget, &mut fold);
+        let got = solve_cell(&cx, cells, pe_h, &mut budget, &mut fold);
         if std::env::var_os("PORODROP_ATTRACTORS_DEBUG").is_some() {
             eprintln!(
                 "attractors: γ {gamma:e} {} Pe {} N {}: {} ({:.1} s)",
