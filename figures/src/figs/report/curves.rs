@@ -103,7 +103,10 @@ fn unconfirmed(curves: &[CurveRow]) -> String {
         "\n**Points the finer resolution does not confirm.** Each point is followed \
          from its own orbit to `N + 16` nodes and `dt / 2` at its γ; these were not \
          found there within a march of the point, so their Pe is not resolved at the \
-         curves' resolution and they carry no error estimate (and explain no edge):\n\n",
+         curves' resolution and they carry no error estimate (and explain no edge). \
+         Where an unconfirmed crossing went under refinement, for the symmetric \
+         orbit's symmetric-class period doubling through N 32, 48 and 64: \
+         `docs/curves.md`.\n\n",
     );
     for ((kind, orbit, class), (n, lo, hi)) in groups {
         let _ = writeln!(
