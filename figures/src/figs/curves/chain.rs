@@ -147,6 +147,67 @@ fn track_halving(
         .map_err(|m| format!("{e}; from γ = {mid:e}: {m}"))
 }
 
+/// Bisections in ln γ of the bracket where a torus curve ends ([`torus_end`]).
+const END_BISECTIONS: usize = 6;
+
+/// The prefix of a note that gives a codimension-two point of a curve.
+pub const CODIM2_NOTE: &str = "codimension two:";
+
+/// Where a torus piece that does not track to `gamma` ends: the bracket
+/// `[γ_lo, γ_hi]` in γ, narrowed by [`END_BISECTIONS`] bisections in ln γ
+/// (each a tracking from the piece's last point: to the midpoint where it
+/// tracks, else the midpoint is the new `γ_hi`), and what the piece's last
+/// two points show there. Where the pair's argument `θ` grows towards π,
+/// the pair is about to meet −1 and split into two real multipliers: a 1:2
+/// resonance (Kuznetsov, *Elements of Applied Bifurcation Theory*, §9.5),
+/// where the torus curve ends on a period-doubling curve. Near it `π − |θ|`
+/// vanishes like a square root of the distance in γ (the pair's
+/// discriminant is linear in the parameter), so the root of `(π − |θ|)²`,
+/// extrapolated linearly in γ through the last two points, estimates where;
+/// it is named a 1:2 resonance only where that root lies inside the
+/// bracket. A note beginning with [`CODIM2_NOTE`], or `None` where the
+/// piece has fewer than two points at the end.
+fn torus_end(spec: &CurveSpec, piece: &Piece, gamma: f64, n: usize, dt_s: f64) -> Option<String> {
+    let mut rows = piece.rows.clone();
+    let mut hi = gamma;
+    let mut why = String::from("not tracked");
+    for _ in 0..END_BISECTIONS {
+        let lo = rows.last()?.gamma_kg_s;
+        if lo <= 0.0 {
+            return None;
+        }
+        let mid = (lo * hi).sqrt();
+        match track(spec, &Piece { rows: rows.clone() }, mid, n, dt_s) {
+            Ok(r) => rows.push(r),
+            Err(e) => (hi, why) = (mid, e),
+        }
+    }
+    let [.., a, b] = rows.as_slice() else {
+        return None;
+    };
+    let lo = b.gamma_kg_s;
+    let gap = |r: &CurveRow| (std::f64::consts::PI - r.multiplier_argument_rad.abs()).powi(2);
+    let (ga, gb) = (gap(a), gap(b));
+    let root = if ga > gb {
+        b.gamma_kg_s + (b.gamma_kg_s - a.gamma_kg_s) * gb / (ga - gb)
+    } else {
+        f64::NAN
+    };
+    let end = format!(
+        "{CODIM2_NOTE} the torus curve of the {} orbit ends between γ = {lo:.6e} and {hi:.6e} kg/s at Pe {:.4} (N {n}; at {hi:.6e}: {why}); its pair's argument is {:.4} rad at {lo:.6e}, {:.4} at {:.6e}",
+        spec.branch.map_or("", |b| b.name()),
+        b.pe,
+        b.multiplier_argument_rad.abs(),
+        a.multiplier_argument_rad.abs(),
+        a.gamma_kg_s,
+    );
+    Some(if root >= lo && root <= hi {
+        format!("{end}: a 1:2 resonance (the pair meets −1), at γ ≈ {root:.4e} kg/s by the square-root extrapolation")
+    } else {
+        format!("{end}: not classified (the square-root extrapolation of π − |θ| gives γ {root:.4e}, outside the bracket)")
+    })
+}
+
 /// Most halvings of a γ step ([`track_halving`]).
 const TRACK_HALVINGS: usize = 2;
 
@@ -255,6 +316,9 @@ pub fn chain_rows(
     for &g in gammas {
         let mut survivors: Vec<Piece> = Vec::new();
         let mut lost = false;
+        // Torus pieces not tracked to `g`: where the whole branch at `g`
+        // has no torus point of their class either, the curve ends between.
+        let mut lost_tori: Vec<Piece> = Vec::new();
         for mut p in std::mem::take(&mut active) {
             match track_halving(spec, &p, g, n, dt_s, TRACK_HALVINGS) {
                 Ok(r) if in_range(r.pe) => {
@@ -291,6 +355,14 @@ pub fn chain_rows(
                         p.rows.last().map_or(f64::NAN, |l| l.pe),
                         p.rows.last().map_or(f64::NAN, |l| l.gamma_kg_s),
                     ));
+                    if p.rows
+                        .last()
+                        .is_some_and(|l| l.kind == CurveKind::Torus.name())
+                    {
+                        lost_tori.push(Piece {
+                            rows: p.rows.clone(),
+                        });
+                    }
                     done.push(p);
                     lost = true;
                 }
@@ -301,6 +373,15 @@ pub fn chain_rows(
             since_whole = 0;
             let (rows, more) = points_at(spec, g, n, dt_s);
             notes.extend(more);
+            for p in &lost_tori {
+                let class = p.rows.last().map(|l| l.class);
+                let again = rows
+                    .iter()
+                    .any(|r| r.kind == CurveKind::Torus.name() && Some(r.class) == class);
+                if !again {
+                    notes.extend(torus_end(spec, p, g, n, dt_s));
+                }
+            }
             for r in rows {
                 let held = survivors
                     .iter()

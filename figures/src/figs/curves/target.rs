@@ -20,7 +20,7 @@
 //! of the tracing, key numbers at γ 1e-5 kg/s), and the curves drawn over
 //! Fig. 3 and, where `cargo xtask attractors` has run, the attractor map.
 
-use super::chain::refined_trace;
+use super::chain::{refined_trace, CODIM2_NOTE};
 use super::draw::{plot_over_attractors, plot_over_fig3, ATTRACTORS_STEM, FIG3_STEM};
 use super::points::{curve_frame, refined, CurveKind, CurveRow, CurveSpec};
 use super::read::frame_curves;
@@ -280,6 +280,12 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let sum = dir.join("summary.json");
     let mut m = summary_of(&numbers);
     m.insert("points".into(), serde_json::json!(counts));
+    let codim2: Vec<&String> = notes
+        .values()
+        .flatten()
+        .filter(|n| n.starts_with(CODIM2_NOTE))
+        .collect();
+    m.insert("codimension_two".into(), serde_json::json!(codim2));
     m.insert("notes".into(), serde_json::json!(notes));
     let resolution: Vec<serde_json::Value> = CURVES
         .iter()

@@ -6,6 +6,7 @@
 
 use crate::figs::common::FigError;
 use crate::figs::curves::boundaries::{markdown, pair};
+use crate::figs::curves::chain::CODIM2_NOTE;
 use crate::figs::curves::draw::{ATTRACTORS_STEM, FIG3_STEM};
 use crate::figs::curves::points::CurveRow;
 use crate::figs::curves::read::read_curves;
@@ -76,7 +77,43 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
     );
     out.push_str(&markdown(&pair(&cells, &curves)));
     out.push_str(&unconfirmed(&curves));
+    let sum = root.join(SUMMARY);
+    if sum.exists() {
+        let text = std::fs::read_to_string(&sum)
+            .map_err(|e| FigError::Other(format!("{}: {e}", sum.display())))?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| FigError::Other(format!("{}: {e}", sum.display())))?;
+        out.push_str(&codimension_two(&v));
+    }
     Ok(())
+}
+
+/// The curves' summary under the data root.
+pub const SUMMARY: &str = "curves/summary.json";
+
+/// The codimension-two points the tracing found (the summary's
+/// `codimension_two` notes, `crate::figs::curves::chain::CODIM2_NOTE`),
+/// one item each; empty when there are none.
+fn codimension_two(summary: &serde_json::Value) -> String {
+    let items: Vec<&str> = summary["codimension_two"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|n| n.as_str()).collect())
+        .unwrap_or_default();
+    if items.is_empty() {
+        return String::new();
+    }
+    let mut out = String::from(
+        "\n**Where a curve ends: codimension-two points.** Where a torus curve is \
+         not tracked to the next γ and the whole branch there has no torus point of \
+         its class, its end is bracketed in γ by bisection (each step a tracking from \
+         its last point) and classified by its last two points:\n\n",
+    );
+    for n in items {
+        let n = n.strip_prefix(CODIM2_NOTE).unwrap_or(n).trim();
+        let _ = writeln!(out, "- {n}");
+    }
+    out.push('\n');
+    out
 }
 
 /// The curve points without an error estimate (NaN `pe_error`: the finer
@@ -191,6 +228,22 @@ mod tests {
         assert!(
             out.contains("| 1e-5 | 5.5 → 6 | HSS → non-moving | hopf (symmetric)"),
             "{out}"
+        );
+    }
+
+    #[test]
+    fn codimension_two_notes_are_listed_without_their_prefix() {
+        assert_eq!(codimension_two(&serde_json::json!({})), "");
+        assert_eq!(
+            codimension_two(&serde_json::json!({"codimension_two": []})),
+            ""
+        );
+        let md = codimension_two(&serde_json::json!({"codimension_two": [
+            format!("{CODIM2_NOTE} the torus curve ends between γ = 1 and 2")
+        ]}));
+        assert!(
+            md.contains("\n- the torus curve ends between γ = 1 and 2\n"),
+            "{md}"
         );
     }
 
