@@ -165,8 +165,9 @@ pub const CODIM2_NOTE: &str = "codimension two:";
 /// discriminant is linear in the parameter), so the root of `(π − |θ|)²`,
 /// extrapolated linearly in γ through the last two points, estimates where;
 /// it is named a 1:2 resonance only where that root lies inside the
-/// bracket. A note beginning with [`CODIM2_NOTE`], or `None` where the
-/// piece has fewer than two points at the end.
+/// bracket: a note beginning with [`CODIM2_NOTE`]. Otherwise the note says
+/// that the end is not classified (the tracking may have failed for its own
+/// reasons); `None` where the piece has fewer than two points at the end.
 fn torus_end(spec: &CurveSpec, piece: &Piece, gamma: f64, n: usize, dt_s: f64) -> Option<String> {
     let mut rows = piece.rows.clone();
     let mut hi = gamma;
@@ -194,7 +195,7 @@ fn torus_end(spec: &CurveSpec, piece: &Piece, gamma: f64, n: usize, dt_s: f64) -
         f64::NAN
     };
     let end = format!(
-        "{CODIM2_NOTE} the torus curve of the {} orbit ends between γ = {lo:.6e} and {hi:.6e} kg/s at Pe {:.4} (N {n}; at {hi:.6e}: {why}); its pair's argument is {:.4} rad at {lo:.6e}, {:.4} at {:.6e}",
+        "the torus curve of the {} orbit is tracked to γ = {lo:.6e} kg/s (Pe {:.4}, N {n}) and not to {hi:.6e} ({why}); its pair's argument is {:.4} rad at {lo:.6e}, {:.4} at {:.6e}",
         spec.branch.map_or("", |b| b.name()),
         b.pe,
         b.multiplier_argument_rad.abs(),
@@ -202,9 +203,9 @@ fn torus_end(spec: &CurveSpec, piece: &Piece, gamma: f64, n: usize, dt_s: f64) -
         a.gamma_kg_s,
     );
     Some(if root >= lo && root <= hi {
-        format!("{end}: a 1:2 resonance (the pair meets −1), at γ ≈ {root:.4e} kg/s by the square-root extrapolation")
+        format!("{CODIM2_NOTE} {end}: it ends in between at a 1:2 resonance (the pair meets −1), at γ ≈ {root:.4e} kg/s by the square-root extrapolation")
     } else {
-        format!("{end}: not classified (the square-root extrapolation of π − |θ| gives γ {root:.4e}, outside the bracket)")
+        format!("{end}: its end is not classified (the square-root extrapolation of π − |θ| gives γ {root:.4e}, outside the bracket; the tracking may have failed for its own reasons)")
     })
 }
 

@@ -239,12 +239,9 @@ mod tests {
             ""
         );
         let md = codimension_two(&serde_json::json!({"codimension_two": [
-            format!("{CODIM2_NOTE} the torus curve ends between γ = 1 and 2")
+            format!("{CODIM2_NOTE} the torus curve ends at γ 1")
         ]}));
-        assert!(
-            md.contains("\n- the torus curve ends between γ = 1 and 2\n"),
-            "{md}"
-        );
+        assert!(md.contains("\n- the torus curve ends at γ 1\n"), "{md}");
     }
 
     #[test]
