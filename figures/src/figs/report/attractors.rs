@@ -251,6 +251,10 @@ fn not_found(out: &mut String, s: &serde_json::Value) {
         .and_then(|v| v.as_array())
         .cloned()
         .unwrap_or_default();
+    if cells.is_empty() {
+        let _ = writeln!(out, "**Still not found**: no cell.\n");
+        return;
+    }
     let _ = writeln!(
         out,
         "**Still not found** ({} cells). Causes by class (the first words of \
@@ -258,9 +262,6 @@ fn not_found(out: &mut String, s: &serde_json::Value) {
         cells.len(),
         reason_counts(s.get("not_found_reasons"))
     );
-    if cells.is_empty() {
-        return;
-    }
     let _ = writeln!(
         out,
         "| γ (kg/s) | Pe | N | Fig. 3 | symmetric | antisymmetric | why (computed) |\n|---|---|---|---|---|---|---|"
