@@ -64,6 +64,18 @@ impl Prev {
     }
 }
 
+/// Append `p` to the chain, which keeps the last two orbits at one `N`
+/// (an orbit at a new band's `N` starts the chain afresh).
+pub(super) fn extend_chain(chain: &mut Vec<Prev>, p: Prev) {
+    if chain.last().is_some_and(|q| q.n != p.n) {
+        chain.clear();
+    }
+    chain.push(p);
+    if chain.len() > 2 {
+        chain.remove(0);
+    }
+}
+
 /// `x` on `from`'s nodes, interpolated to `to`'s nodes (`[u; c]` each).
 pub(super) fn regrid(from: &Model, to: &Model, x: &[f64]) -> Vec<f64> {
     let m = from.grid.interpolation_matrix(&to.grid.x_um);

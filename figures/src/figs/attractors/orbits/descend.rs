@@ -26,7 +26,7 @@
 //! The descent also stops where its guesses all fail, and at the cells with
 //! no branch (the HSS stable, or below the Hopf point).
 
-use super::cell::{CellCtx, Prev};
+use super::cell::{extend_chain, CellCtx, Prev};
 use super::entry::found;
 use super::guesses::{bridged, chain_guesses};
 use super::types::{params, ClassOrbit, Newton, RowCell, Status};
@@ -176,12 +176,6 @@ pub(super) fn descend(
         if !stable {
             return;
         }
-        if chain.last().is_some_and(|p| p.n != cell.n) {
-            chain.clear();
-        }
-        chain.push(Prev::of(cell, o));
-        if chain.len() > 2 {
-            chain.remove(0);
-        }
+        extend_chain(&mut chain, Prev::of(cell, o));
     }
 }

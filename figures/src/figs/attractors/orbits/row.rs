@@ -3,7 +3,7 @@
 //! of orbits carried from cell to cell.
 
 use super::arclength::{arclength, Arclength, Fold};
-use super::cell::{CellCtx, Prev};
+use super::cell::{extend_chain, CellCtx, Prev};
 use super::descend::{descend, Start};
 use super::entry::found;
 use super::guesses::{bridged, chain_guesses, from_hopf, from_simulation};
@@ -274,9 +274,6 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                     }
                 }
                 out.push(entry);
-                if chain.last().is_some_and(|p| p.n != cell.n) {
-                    chain.clear();
-                }
                 let prev = Prev::of(cell, o);
                 if matches!(how, "simulation" | "hopf_continuation") {
                     starts.push(Start {
@@ -285,10 +282,7 @@ pub fn row_class(gamma: f64, branch: Branch, cells: &[RowCell], nw: &Newton) -> 
                         how,
                     });
                 }
-                chain.push(prev);
-                if chain.len() > 2 {
-                    chain.remove(0);
-                }
+                extend_chain(&mut chain, prev);
             }
             Outcome::Beyond(f, others) => out.push(ClassOrbit {
                 fold: Some((f.pe, f.from_pe)),
