@@ -514,18 +514,19 @@ fn the_fast_orbit_loses_stability_at_its_torus_point() {
     }
 }
 
-/// Where the symmetric orbit's torus curve ends (`chain::torus_end`): traced
-/// from γ 3.16e-5 to 5.62e-5 kg/s (N 32, dt 0.05 s), its torus point is not
-/// tracked past about 3.55e-5 and the whole branch at 5.62e-5 has none, so
-/// the end is bracketed by bisection and named a 1:2 resonance (the pair's
-/// argument tends to π). Checked against whole branches from the Hopf point
-/// on either side, independent of the tracking: at 3.5e-5 the branch has a
-/// torus point whose pair's argument is above 2.9 rad (π − 0.24; at 1e-5 it
-/// is 1.93), at 3.6e-5 it has none; the estimate lies between the two.
-/// About 80 s.
+/// Where the symmetric orbit's torus curve ends (`figures::figs::curves::ends`):
+/// traced from γ 3.16e-5 to 5.62e-5 kg/s (N 32, dt 0.05 s), its torus
+/// point is not tracked past about 3.55e-5 and the whole branch at 5.62e-5
+/// has none, so the end is bracketed by bisection and named a 1:2
+/// resonance (the pair's argument tends to π). Checked against whole
+/// branches from the Hopf point on either side, independent of the
+/// tracking: at 3.5e-5 the branch has a torus point whose pair's argument
+/// is above 2.9 rad (π − 0.24; at 1e-5 it is 1.93), at 3.6e-5 it has none;
+/// the estimate lies between the two, inside its bracket. About 30 s.
 #[test]
 fn the_symmetric_orbits_torus_curve_ends_at_a_1_2_resonance() {
-    use figures::figs::curves::chain::{trace, CODIM2_NOTE};
+    use figures::figs::curves::chain::trace;
+    use figures::figs::curves::ends::CODIM2_NOTE;
     use figures::figs::curves::points::CurveRow;
     let mut a = args(
         "torus,period_doubling",
@@ -536,18 +537,15 @@ fn the_symmetric_orbits_torus_curve_ends_at_a_1_2_resonance() {
     a.gamma_max = 10f64.powf(-4.25);
     a.pe_max = 9.5;
     let spec = validate(&a).unwrap();
-    let (_, notes) = trace(&spec, 32, 0.05, 6);
-    let note = notes
-        .iter()
-        .find(|n| n.starts_with(CODIM2_NOTE))
-        .unwrap_or_else(|| panic!("no end located: {notes:?}"));
-    assert!(note.contains("a 1:2 resonance"), "{note}");
-    let g: f64 = note
-        .rsplit("at γ ≈ ")
-        .next()
-        .and_then(|t| t.split(' ').next())
-        .and_then(|t| t.parse().ok())
-        .unwrap_or_else(|| panic!("no estimate in {note}"));
+    let (_, _, ends) = trace(&spec, 32, 0.05, 6);
+    assert_eq!(ends.len(), 1, "{ends:?}");
+    let e = &ends[0];
+    let g = e
+        .resonance
+        .unwrap_or_else(|| panic!("not a 1:2 resonance: {e:?}"));
+    assert!(e.gamma_lo <= g && g <= e.gamma_hi, "{e:?}");
+    assert!(e.arg_lo > e.arg_before, "{e:?}");
+    assert!(e.note(None).starts_with(CODIM2_NOTE), "{}", e.note(None));
     let torus = |g: f64| -> Option<f64> {
         let (rows, _): (Vec<CurveRow>, _) = points_at(&spec, g, 32, 0.05);
         rows.iter()
@@ -557,5 +555,5 @@ fn the_symmetric_orbits_torus_curve_ends_at_a_1_2_resonance() {
     let below = torus(3.5e-5);
     assert!(below.is_some_and(|t| t > 2.9), "{below:?}");
     assert_eq!(torus(3.6e-5), None);
-    assert!((3.5e-5..3.6e-5).contains(&g), "{note}");
+    assert!((3.5e-5..3.6e-5).contains(&g), "{e:?}");
 }

@@ -24,6 +24,7 @@
 //! it is the tracing's last step, from the smallest positive γ
 //! ([`at_zero`]).
 
+use super::ends::{refine_end, torus_end, End};
 use super::points::{
     crossing_kind, curve_options, points_at, refine_rows, refined, CurveKind, CurveRow, CurveSpec,
 };
@@ -58,8 +59,8 @@ pub fn track_options(dt_s: f64) -> TrackOptions {
 }
 
 /// A piece of a curve: its points, in γ order.
-struct Piece {
-    rows: Vec<CurveRow>,
+pub(super) struct Piece {
+    pub(super) rows: Vec<CurveRow>,
 }
 
 impl Piece {
@@ -147,73 +148,11 @@ fn track_halving(
         .map_err(|m| format!("{e}; from γ = {mid:e}: {m}"))
 }
 
-/// Bisections in ln γ of the bracket where a torus curve ends ([`torus_end`]).
-const END_BISECTIONS: usize = 6;
-
-/// The prefix of a note that gives a codimension-two point of a curve.
-pub const CODIM2_NOTE: &str = "codimension two:";
-
-/// Where a torus piece that does not track to `gamma` ends: the bracket
-/// `[γ_lo, γ_hi]` in γ, narrowed by [`END_BISECTIONS`] bisections in ln γ
-/// (each a tracking from the piece's last point: to the midpoint where it
-/// tracks, else the midpoint is the new `γ_hi`), and what the piece's last
-/// two points show there. Where the pair's argument `θ` grows towards π,
-/// the pair is about to meet −1 and split into two real multipliers: a 1:2
-/// resonance (Kuznetsov, *Elements of Applied Bifurcation Theory*, §9.5),
-/// where the torus curve ends on a period-doubling curve. Near it `π − |θ|`
-/// vanishes like a square root of the distance in γ (the pair's
-/// discriminant is linear in the parameter), so the root of `(π − |θ|)²`,
-/// extrapolated linearly in γ through the last two points, estimates where;
-/// it is named a 1:2 resonance only where that root lies inside the
-/// bracket: a note beginning with [`CODIM2_NOTE`]. Otherwise the note says
-/// that the end is not classified (the tracking may have failed for its own
-/// reasons); `None` where the piece has fewer than two points at the end.
-fn torus_end(spec: &CurveSpec, piece: &Piece, gamma: f64, n: usize, dt_s: f64) -> Option<String> {
-    let mut rows = piece.rows.clone();
-    let mut hi = gamma;
-    let mut why = String::from("not tracked");
-    for _ in 0..END_BISECTIONS {
-        let lo = rows.last()?.gamma_kg_s;
-        if lo <= 0.0 {
-            return None;
-        }
-        let mid = (lo * hi).sqrt();
-        match track(spec, &Piece { rows: rows.clone() }, mid, n, dt_s) {
-            Ok(r) => rows.push(r),
-            Err(e) => (hi, why) = (mid, e),
-        }
-    }
-    let [.., a, b] = rows.as_slice() else {
-        return None;
-    };
-    let lo = b.gamma_kg_s;
-    let gap = |r: &CurveRow| (std::f64::consts::PI - r.multiplier_argument_rad.abs()).powi(2);
-    let (ga, gb) = (gap(a), gap(b));
-    let root = if ga > gb {
-        b.gamma_kg_s + (b.gamma_kg_s - a.gamma_kg_s) * gb / (ga - gb)
-    } else {
-        f64::NAN
-    };
-    let end = format!(
-        "the torus curve of the {} orbit is tracked to γ = {lo:.6e} kg/s (Pe {:.4}, N {n}) and not to {hi:.6e} ({why}); its pair's argument is {:.4} rad at {lo:.6e}, {:.4} at {:.6e}",
-        spec.branch.map_or("", |b| b.name()),
-        b.pe,
-        b.multiplier_argument_rad.abs(),
-        a.multiplier_argument_rad.abs(),
-        a.gamma_kg_s,
-    );
-    Some(if root >= lo && root <= hi {
-        format!("{CODIM2_NOTE} {end}: it ends in between at a 1:2 resonance (the pair meets −1), at γ ≈ {root:.4e} kg/s by the square-root extrapolation")
-    } else {
-        format!("{end}: its end is not classified (the square-root extrapolation of π − |θ| gives γ {root:.4e}, outside the bracket; the tracking may have failed for its own reasons)")
-    })
-}
-
 /// Most halvings of a γ step ([`track_halving`]).
 const TRACK_HALVINGS: usize = 2;
 
 /// Track the piece's last point to `gamma`: the located point, or why not.
-fn track(
+pub(super) fn track(
     spec: &CurveSpec,
     piece: &Piece,
     gamma: f64,
@@ -308,8 +247,9 @@ pub fn chain_rows(
     n: usize,
     dt_s: f64,
     whole_every: usize,
-) -> (Vec<CurveRow>, Vec<String>) {
+) -> (Vec<CurveRow>, Vec<String>, Vec<End>) {
     let in_range = |pe: f64| pe >= spec.pe_min && pe <= spec.pe_max;
+    let mut ends: Vec<End> = Vec::new();
     let mut done: Vec<Piece> = Vec::new();
     let mut active: Vec<Piece> = Vec::new();
     let mut notes = Vec::new();
@@ -380,7 +320,7 @@ pub fn chain_rows(
                     .iter()
                     .any(|r| r.kind == CurveKind::Torus.name() && Some(r.class) == class);
                 if !again {
-                    notes.extend(torus_end(spec, p, g, n, dt_s));
+                    ends.extend(torus_end(spec, p, g, n, dt_s));
                 }
             }
             for r in rows {
@@ -412,11 +352,12 @@ pub fn chain_rows(
             .total_cmp(&b.gamma_kg_s)
             .then(a.pe.total_cmp(&b.pe))
     });
-    (rows, notes)
+    (rows, notes, ends)
 }
 
-/// The points of `spec`'s curve at `n` nodes and step `dt_s` (s), and the
-/// notes, on the current rayon pool. Hopf points: each γ on its own, in
+/// The points of `spec`'s curve at `n` nodes and step `dt_s` (s), the
+/// notes and where its torus curves end ([`super::ends`]), on the current
+/// rayon pool. Hopf points: each γ on its own, in
 /// parallel. Orbit events: the positive γ traced by [`chain_rows`] (a whole
 /// branch at least every `whole_every` γ), then γ = 0 by [`at_zero`].
 pub fn trace(
@@ -424,7 +365,7 @@ pub fn trace(
     n: usize,
     dt_s: f64,
     whole_every: usize,
-) -> (Vec<CurveRow>, Vec<String>) {
+) -> (Vec<CurveRow>, Vec<String>, Vec<End>) {
     if spec.branch.is_none() {
         let per: Vec<(Vec<CurveRow>, Vec<String>)> = spec
             .gammas
@@ -436,16 +377,16 @@ pub fn trace(
             r.extend(a);
             m.extend(b);
         }
-        return (r, m);
+        return (r, m, Vec::new());
     }
     let positive: Vec<f64> = spec.gammas.iter().copied().filter(|&g| g > 0.0).collect();
-    let (mut r, mut m) = chain_rows(spec, &positive, n, dt_s, whole_every);
+    let (mut r, mut m, ends) = chain_rows(spec, &positive, n, dt_s, whole_every);
     if spec.gammas.contains(&0.0) {
         let (r0, m0) = at_zero(spec, &r, positive.first().copied(), n, dt_s);
         r.extend(r0);
         m.extend(m0);
     }
-    (r, m)
+    (r, m, ends)
 }
 
 /// The points at γ = 0 of a curve traced over the positive γ (`rows`,
@@ -517,11 +458,13 @@ fn at_zero(
 /// resolution: the refined grid is traced whole and each point paired with
 /// its twin of the same class ([`refine_rows`]).
 pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Vec<String>) {
-    let (mut rows, mut notes) = trace(spec, spec.n, spec.dt_s, whole_every);
-    if spec.refine {
+    let (mut rows, mut notes, ends) = trace(spec, spec.n, spec.dt_s, whole_every);
+    if !spec.refine {
+        notes.extend(ends.iter().map(|e| e.note(None)));
+    } else {
         let (n2, dt2) = refined(spec.n, spec.dt_s);
         if spec.branch.is_none() {
-            let (fine, fnotes) = trace(spec, n2, dt2, whole_every);
+            let (fine, fnotes, _) = trace(spec, n2, dt2, whole_every);
             notes.extend(fnotes);
             refine_rows(&mut rows, &fine, &mut notes);
         } else {
@@ -529,6 +472,18 @@ pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Ve
                 .par_iter()
                 .map(|r| refine_point(spec, r, n2, dt2))
                 .collect();
+            // A classified end is bisected again at the refined resolution
+            // from the refined points before it (`ends::refine_end`).
+            let refined_ends: Vec<Option<Result<End, String>>> = ends
+                .par_iter()
+                .map(|e| {
+                    e.resonance
+                        .map(|_| refine_end(spec, e, &rows, &fine, n2, dt2))
+                })
+                .collect();
+            for (e, f) in ends.iter().zip(&refined_ends) {
+                notes.push(e.note(f.as_ref()));
+            }
             for (r, f) in rows.iter_mut().zip(fine) {
                 match f {
                     Ok(f) => r.pe_error = (r.pe - f.pe).abs(),

@@ -20,8 +20,9 @@
 //! of the tracing, key numbers at γ 1e-5 kg/s), and the curves drawn over
 //! Fig. 3 and, where `cargo xtask attractors` has run, the attractor map.
 
-use super::chain::{refined_trace, CODIM2_NOTE};
+use super::chain::refined_trace;
 use super::draw::{plot_over_attractors, plot_over_fig3, ATTRACTORS_STEM, FIG3_STEM};
+use super::ends::CODIM2_NOTE;
 use super::points::{curve_frame, refined, CurveKind, CurveRow, CurveSpec};
 use super::read::frame_curves;
 use crate::figs::attractors::draw::read_map_cells;

@@ -6,8 +6,8 @@
 
 use crate::figs::common::FigError;
 use crate::figs::curves::boundaries::{markdown, pair};
-use crate::figs::curves::chain::CODIM2_NOTE;
 use crate::figs::curves::draw::{ATTRACTORS_STEM, FIG3_STEM};
+use crate::figs::curves::ends::CODIM2_NOTE;
 use crate::figs::curves::points::CurveRow;
 use crate::figs::curves::read::read_curves;
 use crate::figs::fig3::frame_rows;
@@ -92,7 +92,7 @@ pub fn section(out: &mut String, root: &Path) -> Result<(), FigError> {
 pub const SUMMARY: &str = "curves/summary.json";
 
 /// The codimension-two points the tracing found (the summary's
-/// `codimension_two` notes, `crate::figs::curves::chain::CODIM2_NOTE`),
+/// `codimension_two` notes, `crate::figs::curves::ends::CODIM2_NOTE`),
 /// one item each; empty when there are none.
 fn codimension_two(summary: &serde_json::Value) -> String {
     let items: Vec<&str> = summary["codimension_two"]

@@ -1,0 +1,217 @@
+//! Where a torus curve ends between two values of γ of its grid: a
+//! codimension-two point, as far as the curve shows it.
+//!
+//! A torus piece that is not tracked to the next γ, where the whole branch
+//! has no torus point of its class either, ends in between. The end is
+//! bracketed `[γ_lo, γ_hi]` by [`END_BISECTIONS`] bisections in ln γ, each a
+//! tracking from the piece's last point (to the midpoint where it tracks,
+//! else the midpoint is the new `γ_hi`), and classified by the piece's last
+//! two points. Where the pair's argument `θ` grows towards π, the pair is
+//! about to meet −1 and split into two real multipliers: a 1:2 resonance
+//! (Kuznetsov, *Elements of Applied Bifurcation Theory*, §9.5), where the
+//! torus curve ends on a period-doubling curve. Near it `π − |θ|` vanishes
+//! like a square root of the distance in γ (the pair's discriminant is
+//! linear in the parameter), so the root of `(π − |θ|)²`, extrapolated
+//! linearly in γ through the last two points, estimates where; it is named
+//! a 1:2 resonance only where that root lies inside the bracket. Otherwise
+//! the end is not classified (the tracking may have failed for its own
+//! reasons).
+//!
+//! **Error estimate.** With refinement, the same bisection runs at the
+//! refined resolution (`N + 16`, `dt / 2`) from the refined points of the
+//! piece's last two grid values of γ, towards the same next γ; the
+//! resonance's error estimate is the difference of the two estimates.
+
+use super::chain::{track, Piece};
+use super::points::{CurveKind, CurveRow, CurveSpec};
+use solver::stability::Symmetry;
+use std::f64::consts::PI;
+
+/// Bisections in ln γ of the bracket where a torus curve ends.
+pub const END_BISECTIONS: usize = 6;
+
+/// The prefix of a note that gives a codimension-two point of a curve.
+pub const CODIM2_NOTE: &str = "codimension two:";
+
+/// Where a torus piece ends (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct End {
+    /// The orbit whose torus curve it is.
+    pub orbit: &'static str,
+    /// The class of the torus pair.
+    pub class: Symmetry,
+    /// Nodes.
+    pub n: usize,
+    /// Target step (s).
+    pub dt_s: f64,
+    /// The grid γ the piece was not tracked to (kg/s).
+    pub gamma_next: f64,
+    /// Largest γ tracked (kg/s).
+    pub gamma_lo: f64,
+    /// Smallest γ found not tracked (kg/s).
+    pub gamma_hi: f64,
+    /// Why not at `gamma_hi`.
+    pub why: String,
+    /// Pe of the torus point at `gamma_lo`.
+    pub pe_lo: f64,
+    /// `|θ|` of the pair at `gamma_lo` (rad).
+    pub arg_lo: f64,
+    /// The γ of the point before (kg/s).
+    pub gamma_before: f64,
+    /// `|θ|` there (rad).
+    pub arg_before: f64,
+    /// The 1:2 resonance's γ (kg/s) where the square-root extrapolation's
+    /// root lies in the bracket, else `None`.
+    pub resonance: Option<f64>,
+    /// The root of the extrapolation, wherever it lies (NaN where `|θ|` does
+    /// not grow).
+    pub root: f64,
+}
+
+impl End {
+    /// What the end is, in one line (without the refinement).
+    fn describe(&self) -> String {
+        format!(
+            "the torus curve of the {} orbit is tracked to γ = {:.6e} kg/s (Pe {:.4}, N {}, dt {} s) and not to {:.6e} ({}); its pair's argument is {:.4} rad at {:.6e}, {:.4} at {:.6e}",
+            self.orbit,
+            self.gamma_lo,
+            self.pe_lo,
+            self.n,
+            self.dt_s,
+            self.gamma_hi,
+            self.why,
+            self.arg_lo,
+            self.gamma_lo,
+            self.arg_before,
+            self.gamma_before,
+        )
+    }
+
+    /// The note: a 1:2 resonance ([`CODIM2_NOTE`]) with its estimate and,
+    /// where refined, the refined estimate and their difference; or an end
+    /// not classified.
+    pub fn note(&self, refined: Option<&Result<End, String>>) -> String {
+        let Some(g) = self.resonance else {
+            return format!(
+                "{}: its end is not classified (the square-root extrapolation of π − |θ| gives γ {:.4e}, outside the bracket; the tracking may have failed for its own reasons)",
+                self.describe(),
+                self.root
+            );
+        };
+        let err = match refined {
+            None => String::new(),
+            Some(Ok(f)) => match f.resonance {
+                Some(h) => format!(
+                    "; at N {}, dt {} s: γ ≈ {h:.4e}, error estimate {:.1e} kg/s",
+                    f.n,
+                    f.dt_s,
+                    (h - g).abs()
+                ),
+                None => format!(
+                    "; at N {}, dt {} s not classified ({}), so its error is unknown",
+                    f.n,
+                    f.dt_s,
+                    f.describe()
+                ),
+            },
+            Some(Err(e)) => {
+                format!("; not located at the refined resolution ({e}), so its error is unknown")
+            }
+        };
+        format!(
+            "{CODIM2_NOTE} {}: it ends in between at a 1:2 resonance (the pair meets −1), at γ ≈ {g:.4e} kg/s by the square-root extrapolation{err}",
+            self.describe()
+        )
+    }
+}
+
+/// Where the torus piece `piece`, not tracked to the grid's `gamma`, ends
+/// (module docs), at `n` nodes and step `dt_s`; `None` where it has fewer
+/// than two points at the end or starts at γ = 0.
+pub(super) fn torus_end(
+    spec: &CurveSpec,
+    piece: &Piece,
+    gamma: f64,
+    n: usize,
+    dt_s: f64,
+) -> Option<End> {
+    let mut rows = piece.rows.clone();
+    let mut hi = gamma;
+    let mut why = String::from("not tracked");
+    for _ in 0..END_BISECTIONS {
+        let lo = rows.last()?.gamma_kg_s;
+        if lo <= 0.0 {
+            return None;
+        }
+        let mid = (lo * hi).sqrt();
+        match track(spec, &Piece { rows: rows.clone() }, mid, n, dt_s) {
+            Ok(r) => rows.push(r),
+            Err(e) => (hi, why) = (mid, e),
+        }
+    }
+    let [.., a, b] = rows.as_slice() else {
+        return None;
+    };
+    let lo = b.gamma_kg_s;
+    let gap = |r: &CurveRow| (PI - r.multiplier_argument_rad.abs()).powi(2);
+    let (ga, gb) = (gap(a), gap(b));
+    let root = if ga > gb {
+        b.gamma_kg_s + (b.gamma_kg_s - a.gamma_kg_s) * gb / (ga - gb)
+    } else {
+        f64::NAN
+    };
+    Some(End {
+        orbit: spec.branch.map_or("", |b| b.name()),
+        class: b.class,
+        n,
+        dt_s,
+        gamma_next: gamma,
+        gamma_lo: lo,
+        gamma_hi: hi,
+        why,
+        pe_lo: b.pe,
+        arg_lo: b.multiplier_argument_rad.abs(),
+        gamma_before: a.gamma_kg_s,
+        arg_before: a.multiplier_argument_rad.abs(),
+        resonance: (root >= lo && root <= hi).then_some(root),
+        root,
+    })
+}
+
+/// The end `end` at the refined resolution `(n, dt_s)`: the piece of its
+/// torus curve's last two grid points before it (`coarse`, all of the
+/// curve's points, and `fine`, their refined points in the same order),
+/// bisected towards the same next γ.
+pub(super) fn refine_end(
+    spec: &CurveSpec,
+    end: &End,
+    coarse: &[CurveRow],
+    fine: &[Result<CurveRow, String>],
+    n: usize,
+    dt_s: f64,
+) -> Result<End, String> {
+    let mut piece: Vec<(f64, &CurveRow)> = coarse
+        .iter()
+        .zip(fine)
+        .filter(|(c, _)| {
+            c.kind == CurveKind::Torus.name()
+                && c.class == end.class
+                && c.gamma_kg_s > 0.0
+                && c.gamma_kg_s < end.gamma_next
+        })
+        .filter_map(|(c, f)| f.as_ref().ok().map(|f| (c.gamma_kg_s, f)))
+        .collect();
+    piece.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let rows: Vec<CurveRow> = piece
+        .iter()
+        .rev()
+        .take(2)
+        .rev()
+        .map(|p| p.1.clone())
+        .collect();
+    if rows.len() < 2 {
+        return Err("fewer than two refined points of the torus curve before it".into());
+    }
+    torus_end(spec, &Piece { rows }, end.gamma_next, n, dt_s)
+        .ok_or_else(|| "no end located".to_string())
+}
