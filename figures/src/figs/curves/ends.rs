@@ -20,7 +20,9 @@
 //! **Error estimate.** With refinement, the same bisection runs at the
 //! refined resolution (`N + 16`, `dt / 2`) from the refined points of the
 //! piece's last two grid values of γ, towards the same next γ; the
-//! resonance's error estimate is the difference of the two estimates.
+//! resonance's error estimate from the resolution is the difference of the
+//! two estimates. The extrapolation's own error is not estimated beyond
+//! its bracket, which the note gives beside it.
 
 use super::chain::{track, Piece};
 use super::points::{CurveKind, CurveRow, CurveSpec};
@@ -102,10 +104,11 @@ impl End {
             None => String::new(),
             Some(Ok(f)) => match f.resonance {
                 Some(h) => format!(
-                    "; at N {}, dt {} s: γ ≈ {h:.4e}, error estimate {:.1e} kg/s",
+                    "; at N {}, dt {} s: γ ≈ {h:.4e}, so the resolution's error estimate is {:.1e} kg/s (the extrapolation's bracket is {:.1e} wide)",
                     f.n,
                     f.dt_s,
-                    (h - g).abs()
+                    (h - g).abs(),
+                    self.gamma_hi - self.gamma_lo
                 ),
                 None => format!(
                     "; at N {}, dt {} s not classified ({}), so its error is unknown",
