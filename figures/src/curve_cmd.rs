@@ -204,7 +204,8 @@ pub fn validate(a: &CurveArgs) -> Result<CurveSpec, FigError> {
 pub fn curve_cmd(a: CurveArgs) -> Result<(), FigError> {
     let spec = validate(&a)?;
     let t0 = Instant::now();
-    let (rows, notes) = curve_rows(&spec, usize::MAX)?;
+    let traced = curve_rows(&spec, usize::MAX)?;
+    let (rows, notes) = (traced.rows, traced.notes);
     let wall = t0.elapsed().as_secs_f64();
     for n in &notes {
         eprintln!("porodrop curve: {n}");

@@ -24,7 +24,7 @@
 //! it is the tracing's last step, from the smallest positive γ
 //! ([`at_zero`]).
 
-use super::ends::{refine_end, torus_end, End};
+use super::ends::{refine_end, torus_end, End, Resonance};
 use super::points::{
     crossing_kind, curve_options, points_at, refine_rows, refined, CurveKind, CurveRow, CurveSpec,
 };
@@ -457,10 +457,12 @@ fn at_zero(
 /// `pe_error` is NaN, with a note. Hopf points are cheap at any
 /// resolution: the refined grid is traced whole and each point paired with
 /// its twin of the same class ([`refine_rows`]).
-pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Vec<String>) {
+pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> Traced {
     let (mut rows, mut notes, ends) = trace(spec, spec.n, spec.dt_s, whole_every);
+    let mut resonances = Vec::new();
     if !spec.refine {
         notes.extend(ends.iter().map(|e| e.note(None)));
+        resonances.extend(ends.iter().filter_map(|e| e.resonance_point(None)));
     } else {
         let (n2, dt2) = refined(spec.n, spec.dt_s);
         if spec.branch.is_none() {
@@ -483,6 +485,7 @@ pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Ve
                 .collect();
             for (e, f) in ends.iter().zip(&refined_ends) {
                 notes.push(e.note(f.as_ref()));
+                resonances.extend(e.resonance_point(f.as_ref()));
             }
             for (r, f) in rows.iter_mut().zip(fine) {
                 match f {
@@ -503,15 +506,28 @@ pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> (Vec<CurveRow>, Ve
             .total_cmp(&b.gamma_kg_s)
             .then(a.pe.total_cmp(&b.pe))
     });
-    (rows, notes)
+    Traced {
+        rows,
+        notes,
+        resonances,
+    }
 }
 
-/// Every point of the curve and the notes ([`refined_trace`]) over
-/// `spec.jobs` threads.
-pub fn curve_rows(
-    spec: &CurveSpec,
-    whole_every: usize,
-) -> Result<(Vec<CurveRow>, Vec<String>), FigError> {
+/// A traced curve: its points, the notes of its tracing, and the 1:2
+/// resonances where its torus curves end ([`super::ends`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Traced {
+    /// The points, sorted by γ then Pe.
+    pub rows: Vec<CurveRow>,
+    /// The notes.
+    pub notes: Vec<String>,
+    /// The 1:2 resonances.
+    pub resonances: Vec<Resonance>,
+}
+
+/// Every point of the curve, the notes and the resonances
+/// ([`refined_trace`]) over `spec.jobs` threads.
+pub fn curve_rows(spec: &CurveSpec, whole_every: usize) -> Result<Traced, FigError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(spec.jobs)
         .build()

@@ -15,6 +15,7 @@
 //! error estimate (not found again at the finer resolution) make pieces of
 //! their own, drawn grey.
 
+use super::ends::Resonance;
 use super::points::{CurveKind, CurveRow};
 use super::read::{kind_of, KINDS};
 use crate::figs::attractors::draw::{map_panel, MapCell};
@@ -312,12 +313,76 @@ fn draw_pieces<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A five-pointed star of outer radius `r` (px) around the origin: the
+/// marker of a 1:2 resonance, where a torus curve ends.
+fn star(r: i32) -> Vec<(i32, i32)> {
+    (0..10)
+        .map(|i| {
+            let a = -std::f64::consts::FRAC_PI_2 + i as f64 * std::f64::consts::PI / 5.0;
+            let rr = if i % 2 == 0 {
+                r as f64
+            } else {
+                0.45 * r as f64
+            };
+            ((rr * a.cos()).round() as i32, (rr * a.sin()).round() as i32)
+        })
+        .collect()
+}
+
+/// Every resonance over `chart` as a black star with a white halo; one
+/// whose γ has no place on the grid is left out.
+fn draw_resonances<DB: DrawingBackend>(
+    chart: &mut PanelChart<'_, DB>,
+    col: &dyn Fn(f64) -> Option<f64>,
+    resonances: &[Resonance],
+    st: &Style,
+) -> Result<(), PlotError> {
+    let r = st.px(13.0) as i32;
+    for z in resonances {
+        let Some(x) = col(z.gamma_kg_s) else { continue };
+        for (shape, style) in [(star(r + 4), WHITE.filled()), (star(r), BLACK.filled())] {
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((x, z.pe)) + Polygon::new(shape, style),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
+/// The resonances' legend entry at pixel row `y` of `bar` (none without
+/// resonances); returns the first free row.
+fn resonance_legend<DB: DrawingBackend>(
+    bar: &DrawingArea<DB, Shift>,
+    y: i32,
+    resonances: &[Resonance],
+    st: &Style,
+) -> Result<i32, PlotError> {
+    if resonances.is_empty() {
+        return Ok(y);
+    }
+    let small = (FONT, st.px(18.0)).into_font().color(&BLACK);
+    let (x0, sq) = (st.px(16.0) as i32, st.px(26.0) as i32);
+    let c = (x0 + sq / 2, y + sq / 2);
+    let pts: Vec<(i32, i32)> = star(st.px(12.0) as i32)
+        .iter()
+        .map(|(a, b)| (c.0 + a, c.1 + b))
+        .collect();
+    bar.draw(&Polygon::new(pts, BLACK.filled()))?;
+    bar.draw_text(
+        "star: 1:2 resonance (a torus curve ends)",
+        &small,
+        (x0 + sq + 8, y + st.px(4.0) as i32),
+    )?;
+    Ok(y + sq + st.px(8.0) as i32)
+}
+
 /// The curves' legend from pixel row `y` of `bar` down: each kind present
 /// (line and marker), then what the fill means.
 fn curves_legend<DB: DrawingBackend>(
     bar: &DrawingArea<DB, Shift>,
     mut y: i32,
     pieces: &[Piece],
+    resonances: &[Resonance],
     st: &Style,
 ) -> Result<(), PlotError> {
     let fs = (FONT, st.legend()).into_font().color(&BLACK);
@@ -363,6 +428,7 @@ fn curves_legend<DB: DrawingBackend>(
         bar.draw_text(text, &small, (x0 + sq + 8, y + st.px(4.0) as i32))?;
         y += sq + st.px(8.0) as i32;
     }
+    y = resonance_legend(bar, y, resonances, st)?;
     if pieces.iter().any(|p| !p.confirmed) {
         let mid = y + sq / 2;
         bar.draw(&PathElement::new(
@@ -410,6 +476,7 @@ fn classes_legend<DB: DrawingBackend>(
 struct OverFig3<'a> {
     cells: &'a [CellResult],
     pieces: Vec<Piece>,
+    resonances: &'a [Resonance],
 }
 
 impl Drawing for OverFig3<'_> {
@@ -421,11 +488,18 @@ impl Drawing for OverFig3<'_> {
             &st,
         )?;
         let overlay = |chart: &mut PanelChart<'_, DB>, col: &dyn Fn(f64) -> Option<f64>| {
-            draw_pieces(chart, col, &self.pieces, &st)
+            draw_pieces(chart, col, &self.pieces, &st)?;
+            draw_resonances(chart, col, self.resonances, &st)
         };
         let legend = |bar: &DrawingArea<DB, Shift>, top: u32, _bottom: u32| {
             let y = classes_legend(bar, top as i32 + st.px(10.0) as i32, self.cells, &st)?;
-            curves_legend(bar, y + st.px(24.0) as i32, &self.pieces, &st)
+            curves_legend(
+                bar,
+                y + st.px(24.0) as i32,
+                &self.pieces,
+                self.resonances,
+                &st,
+            )
         };
         class_panel(
             &body,
@@ -441,16 +515,24 @@ impl Drawing for OverFig3<'_> {
 struct OverMap<'a> {
     cells: &'a [MapCell],
     pieces: Vec<Piece>,
+    resonances: &'a [Resonance],
 }
 
 impl Drawing for OverMap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let st = Style::for_area(root);
         let overlay = |chart: &mut PanelChart<'_, DB>, col: &dyn Fn(f64) -> Option<f64>| {
-            draw_pieces(chart, col, &self.pieces, &st)
+            draw_pieces(chart, col, &self.pieces, &st)?;
+            draw_resonances(chart, col, self.resonances, &st)
         };
         let tail = |bar: &DrawingArea<DB, Shift>, y: i32| {
-            curves_legend(bar, y + st.px(16.0) as i32, &self.pieces, &st)
+            curves_legend(
+                bar,
+                y + st.px(16.0) as i32,
+                &self.pieces,
+                self.resonances,
+                &st,
+            )
         };
         map_panel(
             root,
@@ -463,10 +545,12 @@ impl Drawing for OverMap<'_> {
 }
 
 /// Fig. 3's class cells `cells` (its colours and columns) with every curve
-/// of `curves` drawn over them as its connected pieces, to `<stem>.png`
-/// and `<stem>.svg`; an error without cells.
+/// of `curves` drawn over them as its connected pieces and each of
+/// `resonances` as a star, to `<stem>.png` and `<stem>.svg`; an error
+/// without cells.
 pub fn plot_over_fig3(
     curves: &[CurveRow],
+    resonances: &[Resonance],
     cells: &[CellResult],
     stem: &Path,
 ) -> Result<(), FigError> {
@@ -476,16 +560,18 @@ pub fn plot_over_fig3(
     let fig = OverFig3 {
         cells,
         pieces: pieces(curves),
+        resonances,
     };
     save_png_svg(stem, SIZE_FIG3, &fig).map_err(|e| FigError::Plot(e.to_string()))?;
     Ok(())
 }
 
 /// The attractor map of `cells` with every curve of `curves` drawn over it
-/// as its connected pieces, to `<stem>.png` and `<stem>.svg`; an error
-/// without cells.
+/// as its connected pieces and each of `resonances` as a star, to
+/// `<stem>.png` and `<stem>.svg`; an error without cells.
 pub fn plot_over_attractors(
     curves: &[CurveRow],
+    resonances: &[Resonance],
     cells: &[MapCell],
     stem: &Path,
 ) -> Result<(), FigError> {
@@ -497,6 +583,7 @@ pub fn plot_over_attractors(
     let fig = OverMap {
         cells,
         pieces: pieces(curves),
+        resonances,
     };
     save_png_svg(stem, SIZE_ATTRACTORS, &fig).map_err(|e| FigError::Plot(e.to_string()))?;
     Ok(())
@@ -651,9 +738,24 @@ mod tests {
             // Beyond the columns: left out of the drawing.
             pt(CurveKind::Fold, "symmetric", 1e-3, 5.0),
         ];
+        // A resonance between two columns, and one beyond them (left out).
+        let res = |gamma_kg_s: f64| Resonance {
+            orbit: "symmetric".into(),
+            gamma_kg_s,
+            pe: 5.5,
+            gamma_error_kg_s: None,
+            n: 32,
+        };
+        let resonances = [res(3e-6), res(1e-3)];
         let dir = tempfile::tempdir().unwrap();
-        plot_over_fig3(&curves, &cells, &dir.path().join(FIG3_STEM)).unwrap();
-        plot_over_attractors(&curves, &map, &dir.path().join(ATTRACTORS_STEM)).unwrap();
+        plot_over_fig3(&curves, &resonances, &cells, &dir.path().join(FIG3_STEM)).unwrap();
+        plot_over_attractors(
+            &curves,
+            &resonances,
+            &map,
+            &dir.path().join(ATTRACTORS_STEM),
+        )
+        .unwrap();
         for stem in [FIG3_STEM, ATTRACTORS_STEM] {
             for ext in ["png", "svg"] {
                 let p = dir.path().join(format!("{stem}.{ext}"));
@@ -667,7 +769,7 @@ mod tests {
     fn no_cells_is_an_error_not_a_panic() {
         let dir = tempfile::tempdir().unwrap();
         let stem = dir.path().join("x");
-        assert!(plot_over_fig3(&[], &[], &stem).is_err());
-        assert!(plot_over_attractors(&[], &[], &stem).is_err());
+        assert!(plot_over_fig3(&[], &[], &[], &stem).is_err());
+        assert!(plot_over_attractors(&[], &[], &[], &stem).is_err());
     }
 }

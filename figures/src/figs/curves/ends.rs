@@ -26,6 +26,7 @@
 
 use super::chain::{track, Piece};
 use super::points::{CurveKind, CurveRow, CurveSpec};
+use serde::{Deserialize, Serialize};
 use solver::stability::Symmetry;
 use std::f64::consts::PI;
 
@@ -70,7 +71,39 @@ pub struct End {
     pub root: f64,
 }
 
+/// A 1:2 resonance where a torus curve ends, as drawn over the figures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Resonance {
+    /// The orbit whose torus curve ends there.
+    pub orbit: String,
+    /// Friction γ (kg/s): the square-root extrapolation's estimate.
+    pub gamma_kg_s: f64,
+    /// Pe of the last torus point tracked before it.
+    pub pe: f64,
+    /// `|γ(N, dt) − γ(N + 16, dt / 2)|` (kg/s); `None` where not refined.
+    pub gamma_error_kg_s: Option<f64>,
+    /// Nodes.
+    pub n: usize,
+}
+
 impl End {
+    /// The 1:2 resonance it is, with the refined estimate's difference
+    /// where `refined` has one; `None` for an end not classified.
+    pub fn resonance_point(&self, refined: Option<&Result<End, String>>) -> Option<Resonance> {
+        let g = self.resonance?;
+        let err = match refined {
+            Some(Ok(f)) => f.resonance.map(|h| (h - g).abs()),
+            _ => None,
+        };
+        Some(Resonance {
+            orbit: self.orbit.to_string(),
+            gamma_kg_s: g,
+            pe: self.pe_lo,
+            gamma_error_kg_s: err,
+            n: self.n,
+        })
+    }
+
     /// What the end is, in one line (without the refinement).
     fn describe(&self) -> String {
         format!(

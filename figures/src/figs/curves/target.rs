@@ -20,9 +20,9 @@
 //! of the tracing, key numbers at γ 1e-5 kg/s), and the curves drawn over
 //! Fig. 3 and, where `cargo xtask attractors` has run, the attractor map.
 
-use super::chain::refined_trace;
+use super::chain::{refined_trace, Traced};
 use super::draw::{plot_over_attractors, plot_over_fig3, ATTRACTORS_STEM, FIG3_STEM};
-use super::ends::CODIM2_NOTE;
+use super::ends::{Resonance, CODIM2_NOTE};
 use super::points::{curve_frame, refined, CurveKind, CurveRow, CurveSpec};
 use super::read::frame_curves;
 use crate::figs::attractors::draw::read_map_cells;
@@ -130,9 +130,9 @@ pub fn spec(c: &Curve, cfg: &Fig3Config) -> CurveSpec {
     }
 }
 
-/// A traced curve with its error estimates: its rows, the notes of its
-/// tracing, and whether it came from the cache.
-type Traced = (Vec<CurveRow>, Vec<String>, bool);
+/// A traced curve with its error estimates, and whether it came from the
+/// cache.
+type Cached = (Traced, bool);
 
 /// The cache key of a curve (its spec, the refined resolution and the
 /// whole-branch spacing; [`crate::revision::key`] covers the source).
@@ -155,8 +155,9 @@ fn key(s: &CurveSpec) -> String {
 
 /// One curve with its error estimates ([`refined_trace`]): from the cache
 /// (a file whose `porodrop.cache_key` is its key, its notes in
-/// `porodrop.curve_notes`), or traced and cached.
-fn one(s: &CurveSpec, force: bool) -> Result<Traced, FigError> {
+/// `porodrop.curve_notes`, its resonances in `porodrop.curve_resonances`),
+/// or traced and cached.
+fn one(s: &CurveSpec, force: bool) -> Result<Cached, FigError> {
     let k = key(s);
     let path = data_root()
         .join("cache")
@@ -166,19 +167,33 @@ fn one(s: &CurveSpec, force: bool) -> Result<Traced, FigError> {
             let ours = meta_get(&meta, "porodrop.cache_key") == Some(k.as_str());
             let notes = meta_get(&meta, "porodrop.curve_notes")
                 .and_then(|t| serde_json::from_str::<Vec<String>>(t).ok());
-            if let (true, Some(notes), Ok(rows)) = (ours, notes, frame_curves(&df)) {
-                return Ok((rows, notes, true));
+            let resonances = meta_get(&meta, "porodrop.curve_resonances")
+                .and_then(|t| serde_json::from_str::<Vec<Resonance>>(t).ok());
+            if let (true, Some(notes), Some(resonances), Ok(rows)) =
+                (ours, notes, resonances, frame_curves(&df))
+            {
+                let t = Traced {
+                    rows,
+                    notes,
+                    resonances,
+                };
+                return Ok((t, true));
             }
         }
     }
-    let (rows, notes) = refined_trace(s, WHOLE_EVERY);
-    let mut df = curve_frame(&rows)?;
+    let t = refined_trace(s, WHOLE_EVERY);
+    let mut df = curve_frame(&t.rows)?;
+    let json = |v: serde_json::Result<String>| v.map_err(|e| FigError::Other(e.to_string()));
     let meta = vec![
         ("porodrop.figure".to_string(), ID.to_string()),
         ("porodrop.cache_key".into(), k),
         (
             "porodrop.curve_notes".into(),
-            serde_json::to_string(&notes).map_err(|e| FigError::Other(e.to_string()))?,
+            json(serde_json::to_string(&t.notes))?,
+        ),
+        (
+            "porodrop.curve_resonances".into(),
+            json(serde_json::to_string(&t.resonances))?,
         ),
         ("porodrop.solver_version".into(), solver::VERSION.into()),
         (
@@ -187,7 +202,7 @@ fn one(s: &CurveSpec, force: bool) -> Result<Traced, FigError> {
         ),
     ];
     crate::io::write_parquet_atomic(&path, &mut df, &meta)?;
-    Ok((rows, notes, false))
+    Ok((t, false))
 }
 
 /// Build the target (Fig. 3's cells must exist: `cargo xtask fig3`).
@@ -203,12 +218,12 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     // (`figs::shard`).
     let specs = crate::figs::shard::share(ctx.shard, specs);
     let t0 = Instant::now();
-    let traced: Vec<Result<Traced, FigError>> =
+    let traced: Vec<Result<Cached, FigError>> =
         pool.install(|| specs.par_iter().map(|s| one(s, ctx.force)).collect());
     if let Some(sh) = ctx.shard {
         let mut runs = Vec::new();
         for (s, t) in specs.iter().zip(traced) {
-            runs.push((key(s), t?.2));
+            runs.push((key(s), t?.1));
         }
         return Ok(Outcome::of_share(ID, sh, runs, CURVES.len(), "curves"));
     }
@@ -217,8 +232,11 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     let mut notes = BTreeMap::new();
     let mut runs = Vec::new();
     let mut counts = BTreeMap::new();
+    let mut resonances: Vec<Resonance> = Vec::new();
     for (s, t) in specs.iter().zip(traced) {
-        let (r, n, hit) = t?;
+        let (t, hit) = t?;
+        let (r, n) = (t.rows, t.notes);
+        resonances.extend(t.resonances);
         runs.push((key(s), hit));
         let name = format!("{}_{}", s.name(), s.branch.map_or("hss", |b| b.name()));
         for k in &s.kinds {
@@ -269,13 +287,13 @@ pub fn build(ctx: &Ctx) -> Result<Outcome, FigError> {
     })?;
     let cells = frame_rows(&cells_df)?;
     let stem = figure_dir().join(FIG3_STEM);
-    plot_over_fig3(&rows, &cells, &stem)?;
+    plot_over_fig3(&rows, &resonances, &cells, &stem)?;
     paths.extend([stem.with_extension("png"), stem.with_extension("svg")]);
     let att = data_root().join("attractors").join("attractors.parquet");
     if att.exists() {
         let map = read_map_cells(&att)?;
         let stem = figure_dir().join(ATTRACTORS_STEM);
-        plot_over_attractors(&rows, &map, &stem)?;
+        plot_over_attractors(&rows, &resonances, &map, &stem)?;
         paths.extend([stem.with_extension("png"), stem.with_extension("svg")]);
     }
     let sum = dir.join("summary.json");
