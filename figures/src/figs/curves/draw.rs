@@ -40,7 +40,7 @@ pub const SIZE_FIG3: (u32, u32) = (1500, 950);
 
 /// Size of the curves over the attractor map (px; taller than Fig. 3's, for
 /// the legend of markers and lines).
-pub const SIZE_ATTRACTORS: (u32, u32) = (1500, 1100);
+pub const SIZE_ATTRACTORS: (u32, u32) = (1500, 1150);
 
 /// One connected piece of a curve: its points `(γ kg/s, Pe)`, ascending in γ.
 #[derive(Debug, Clone, PartialEq)]
@@ -369,7 +369,7 @@ fn resonance_legend<DB: DrawingBackend>(
         .collect();
     bar.draw(&Polygon::new(pts, BLACK.filled()))?;
     bar.draw_text(
-        "star: 1:2 resonance (a torus curve ends)",
+        "star: 1:2 resonance",
         &small,
         (x0 + sq + 8, y + st.px(4.0) as i32),
     )?;
