@@ -518,14 +518,17 @@ fn the_fast_orbit_loses_stability_at_its_torus_point() {
 /// traced from γ 3.16e-5 to 5.62e-5 kg/s (N 32, dt 0.05 s), its torus
 /// point is not tracked past about 3.55e-5 and the whole branch at 5.62e-5
 /// has none, so the end is bracketed by bisection and named a 1:2
-/// resonance (the pair's argument tends to π). Checked against whole
-/// branches from the Hopf point on either side, independent of the
-/// tracking: at 3.5e-5 the branch has a torus point whose pair's argument
-/// is above 2.9 rad (π − 0.24; at 1e-5 it is 1.93), at 3.6e-5 it has none;
-/// the estimate lies between the two, inside its bracket. About 30 s.
+/// resonance (the pair's argument tends to π inside the bracket). Checked
+/// against whole branches from the Hopf point on either side, independent
+/// of the tracking: at 3.5e-5 the branch has a torus point whose pair's
+/// argument is above 2.9 rad (π − 0.24; at 1e-5 it is 1.93), at 3.6e-5 it
+/// has none; the estimate lies between the two. Refined (the same bisection
+/// at N 48, dt 0.025 s), it moves by less than the width of that
+/// independent bracket, 1e-6 kg/s: N 32 resolves where the curve ends.
+/// About 60 s.
 #[test]
 fn the_symmetric_orbits_torus_curve_ends_at_a_1_2_resonance() {
-    use figures::figs::curves::chain::trace;
+    use figures::figs::curves::chain::refined_trace;
     use figures::figs::curves::ends::CODIM2_NOTE;
     use figures::figs::curves::points::CurveRow;
     let mut a = args(
@@ -536,16 +539,17 @@ fn the_symmetric_orbits_torus_curve_ends_at_a_1_2_resonance() {
     a.gamma_min = 10f64.powf(-4.5);
     a.gamma_max = 10f64.powf(-4.25);
     a.pe_max = 9.5;
+    a.refine = true;
     let spec = validate(&a).unwrap();
-    let (_, _, ends) = trace(&spec, 32, 0.05, 6);
-    assert_eq!(ends.len(), 1, "{ends:?}");
-    let e = &ends[0];
-    let g = e
-        .resonance
-        .unwrap_or_else(|| panic!("not a 1:2 resonance: {e:?}"));
-    assert!(e.gamma_lo <= g && g <= e.gamma_hi, "{e:?}");
-    assert!(e.arg_lo > e.arg_before, "{e:?}");
-    assert!(e.note(None).starts_with(CODIM2_NOTE), "{}", e.note(None));
+    let t = refined_trace(&spec, 6);
+    assert_eq!(t.resonances.len(), 1, "{:?}", t.notes);
+    let z = &t.resonances[0];
+    let note = t
+        .notes
+        .iter()
+        .find(|n| n.starts_with(CODIM2_NOTE))
+        .unwrap_or_else(|| panic!("{:?}", t.notes));
+    assert!(note.contains("at N 48, dt 0.025 s: γ ≈"), "{note}");
     let torus = |g: f64| -> Option<f64> {
         let (rows, _): (Vec<CurveRow>, _) = points_at(&spec, g, 32, 0.05);
         rows.iter()
@@ -555,5 +559,6 @@ fn the_symmetric_orbits_torus_curve_ends_at_a_1_2_resonance() {
     let below = torus(3.5e-5);
     assert!(below.is_some_and(|t| t > 2.9), "{below:?}");
     assert_eq!(torus(3.6e-5), None);
-    assert!((3.5e-5..3.6e-5).contains(&g), "{e:?}");
+    assert!((3.5e-5..3.6e-5).contains(&z.gamma_kg_s), "{z:?}");
+    assert!(z.gamma_error_kg_s.is_some_and(|e| e < 1e-6), "{z:?}");
 }

@@ -19,7 +19,7 @@
 //!
 //! **Error estimate.** With refinement, the same bisection runs at the
 //! refined resolution (`N + 16`, `dt / 2`) from the refined points of the
-//! piece's last two grid values of γ, towards the same next γ; the
+//! piece's last grid values of γ (at most two), towards the same next γ; the
 //! resonance's error estimate from the resolution is the difference of the
 //! two estimates. The extrapolation's own error is not estimated beyond
 //! its bracket, which the note gives beside it.
@@ -69,6 +69,9 @@ pub struct End {
     /// The root of the extrapolation, wherever it lies (NaN where `|θ|` does
     /// not grow).
     pub root: f64,
+    /// `(γ kg/s, Pe)` of the piece's last points on the grid (two, or one
+    /// where the piece has one): the points the refinement starts from.
+    pub from: Vec<(f64, f64)>,
 }
 
 /// A 1:2 resonance where a torus curve ends, as drawn over the figures.
@@ -171,6 +174,14 @@ pub(super) fn torus_end(
     n: usize,
     dt_s: f64,
 ) -> Option<End> {
+    let from: Vec<(f64, f64)> = piece
+        .rows
+        .iter()
+        .rev()
+        .take(2)
+        .rev()
+        .map(|r| (r.gamma_kg_s, r.pe))
+        .collect();
     let mut rows = piece.rows.clone();
     let mut hi = gamma;
     let mut why = String::from("not tracked");
@@ -211,13 +222,14 @@ pub(super) fn torus_end(
         arg_before: a.multiplier_argument_rad.abs(),
         resonance: (root >= lo && root <= hi).then_some(root),
         root,
+        from,
     })
 }
 
-/// The end `end` at the refined resolution `(n, dt_s)`: the piece of its
-/// torus curve's last two grid points before it (`coarse`, all of the
-/// curve's points, and `fine`, their refined points in the same order),
-/// bisected towards the same next γ.
+/// The end `end` at the refined resolution `(n, dt_s)`: the refined points
+/// (`fine`, in the order of `coarse`, all of the curve's points) of the
+/// piece's last grid points (`End::from`), bisected towards the same next
+/// γ.
 pub(super) fn refine_end(
     spec: &CurveSpec,
     end: &End,
@@ -226,27 +238,27 @@ pub(super) fn refine_end(
     n: usize,
     dt_s: f64,
 ) -> Result<End, String> {
-    let mut piece: Vec<(f64, &CurveRow)> = coarse
+    let refined_of = |&(g, pe): &(f64, f64)| -> Result<CurveRow, String> {
+        let i = coarse
+            .iter()
+            .position(|c| {
+                c.kind == CurveKind::Torus.name()
+                    && c.class == end.class
+                    && c.gamma_kg_s == g
+                    && c.pe == pe
+            })
+            .ok_or_else(|| format!("the point at γ {g:e}, Pe {pe} is not on the curve"))?;
+        fine[i]
+            .clone()
+            .map_err(|e| format!("the point at γ {g:e} is not refined: {e}"))
+    };
+    let rows = end
+        .from
         .iter()
-        .zip(fine)
-        .filter(|(c, _)| {
-            c.kind == CurveKind::Torus.name()
-                && c.class == end.class
-                && c.gamma_kg_s > 0.0
-                && c.gamma_kg_s < end.gamma_next
-        })
-        .filter_map(|(c, f)| f.as_ref().ok().map(|f| (c.gamma_kg_s, f)))
-        .collect();
-    piece.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let rows: Vec<CurveRow> = piece
-        .iter()
-        .rev()
-        .take(2)
-        .rev()
-        .map(|p| p.1.clone())
-        .collect();
-    if rows.len() < 2 {
-        return Err("fewer than two refined points of the torus curve before it".into());
+        .map(refined_of)
+        .collect::<Result<Vec<CurveRow>, String>>()?;
+    if rows.is_empty() {
+        return Err("no point of the torus curve before it".into());
     }
     torus_end(spec, &Piece { rows }, end.gamma_next, n, dt_s)
         .ok_or_else(|| "no end located".to_string())
