@@ -59,8 +59,8 @@ pub fn track_options(dt_s: f64) -> TrackOptions {
 }
 
 /// A piece of a curve: its points, in γ order.
-pub(super) struct Piece {
-    pub(super) rows: Vec<CurveRow>,
+struct Piece {
+    rows: Vec<CurveRow>,
 }
 
 impl Piece {
@@ -151,8 +151,23 @@ fn track_halving(
 /// Most halvings of a γ step ([`track_halving`]).
 const TRACK_HALVINGS: usize = 2;
 
+/// [`track`] as a function of a piece's points, at `n` nodes and step
+/// `dt_s` (s): what [`super::ends`] bisects with.
+fn tracker(
+    spec: &CurveSpec,
+    n: usize,
+    dt_s: f64,
+) -> impl Fn(&[CurveRow], f64) -> Result<CurveRow, String> + Sync + '_ {
+    move |rows: &[CurveRow], gamma: f64| {
+        let piece = Piece {
+            rows: rows.to_vec(),
+        };
+        track(spec, &piece, gamma, n, dt_s)
+    }
+}
+
 /// Track the piece's last point to `gamma`: the located point, or why not.
-pub(super) fn track(
+fn track(
     spec: &CurveSpec,
     piece: &Piece,
     gamma: f64,
@@ -320,7 +335,8 @@ pub fn chain_rows(
                     .iter()
                     .any(|r| r.kind == CurveKind::Torus.name() && Some(r.class) == class);
                 if !again {
-                    ends.extend(torus_end(spec, p, g, n, dt_s));
+                    let t = tracker(spec, n, dt_s);
+                    ends.extend(torus_end(spec, &p.rows, g, (n, dt_s), &t));
                 }
             }
             for r in rows {
@@ -479,8 +495,9 @@ pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> Traced {
             let refined_ends: Vec<Option<Result<End, String>>> = ends
                 .par_iter()
                 .map(|e| {
-                    e.resonance
-                        .map(|_| refine_end(spec, e, &rows, &fine, n2, dt2))
+                    e.resonance.map(|_| {
+                        refine_end(spec, e, &rows, &fine, (n2, dt2), &tracker(spec, n2, dt2))
+                    })
                 })
                 .collect();
             for (e, f) in ends.iter().zip(&refined_ends) {

@@ -24,11 +24,14 @@
 //! two estimates. The extrapolation's own error is not estimated beyond
 //! its bracket, which the note gives beside it.
 
-use super::chain::{track, Piece};
 use super::points::{CurveKind, CurveRow, CurveSpec};
 use serde::{Deserialize, Serialize};
 use solver::stability::Symmetry;
 use std::f64::consts::PI;
+
+/// A tracking of a piece (its points, in γ order) to a γ (kg/s), at one
+/// resolution: the located point, or why not (`super::chain`'s tracking).
+pub type Track<'a> = dyn Fn(&[CurveRow], f64) -> Result<CurveRow, String> + Sync + 'a;
 
 /// Bisections in ln γ of the bracket where a torus curve ends.
 pub const END_BISECTIONS: usize = 6;
@@ -164,25 +167,25 @@ impl End {
     }
 }
 
-/// Where the torus piece `piece`, not tracked to the grid's `gamma`, ends
-/// (module docs), at `n` nodes and step `dt_s`; `None` where it has fewer
-/// than two points at the end or starts at γ = 0.
-pub(super) fn torus_end(
+/// Where the torus piece `piece` (its points), not tracked to the grid's
+/// `gamma`, ends (module docs), at `n` nodes and step `dt_s`, tracked by
+/// `track` at that resolution; `None` where it has fewer than two points at
+/// the end or starts at γ = 0.
+pub fn torus_end(
     spec: &CurveSpec,
-    piece: &Piece,
+    piece: &[CurveRow],
     gamma: f64,
-    n: usize,
-    dt_s: f64,
+    (n, dt_s): (usize, f64),
+    track: &Track,
 ) -> Option<End> {
     let from: Vec<(f64, f64)> = piece
-        .rows
         .iter()
         .rev()
         .take(2)
         .rev()
         .map(|r| (r.gamma_kg_s, r.pe))
         .collect();
-    let mut rows = piece.rows.clone();
+    let mut rows = piece.to_vec();
     let mut hi = gamma;
     let mut why = String::from("not tracked");
     for _ in 0..END_BISECTIONS {
@@ -191,7 +194,7 @@ pub(super) fn torus_end(
             return None;
         }
         let mid = (lo * hi).sqrt();
-        match track(spec, &Piece { rows: rows.clone() }, mid, n, dt_s) {
+        match track(&rows, mid) {
             Ok(r) => rows.push(r),
             Err(e) => (hi, why) = (mid, e),
         }
@@ -229,14 +232,14 @@ pub(super) fn torus_end(
 /// The end `end` at the refined resolution `(n, dt_s)`: the refined points
 /// (`fine`, in the order of `coarse`, all of the curve's points) of the
 /// piece's last grid points (`End::from`), bisected towards the same next
-/// γ.
-pub(super) fn refine_end(
+/// γ with `track` at that resolution.
+pub fn refine_end(
     spec: &CurveSpec,
     end: &End,
     coarse: &[CurveRow],
     fine: &[Result<CurveRow, String>],
-    n: usize,
-    dt_s: f64,
+    resolution: (usize, f64),
+    track: &Track,
 ) -> Result<End, String> {
     let refined_of = |&(g, pe): &(f64, f64)| -> Result<CurveRow, String> {
         let i = coarse
@@ -260,6 +263,6 @@ pub(super) fn refine_end(
     if rows.is_empty() {
         return Err("no point of the torus curve before it".into());
     }
-    torus_end(spec, &Piece { rows }, end.gamma_next, n, dt_s)
+    torus_end(spec, &rows, end.gamma_next, resolution, track)
         .ok_or_else(|| "no end located".to_string())
 }
