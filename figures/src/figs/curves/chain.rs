@@ -495,7 +495,7 @@ pub fn refined_trace(spec: &CurveSpec, whole_every: usize) -> Traced {
             let refined_ends: Vec<Option<Result<End, String>>> = ends
                 .par_iter()
                 .map(|e| {
-                    e.resonance.map(|_| {
+                    e.resonance().map(|_| {
                         refine_end(spec, e, &rows, &fine, (n2, dt2), &tracker(spec, n2, dt2))
                     })
                 })

@@ -66,11 +66,8 @@ pub struct End {
     pub gamma_before: f64,
     /// `|θ|` there (rad).
     pub arg_before: f64,
-    /// The 1:2 resonance's γ (kg/s) where the square-root extrapolation's
-    /// root lies in the bracket, else `None`.
-    pub resonance: Option<f64>,
-    /// The root of the extrapolation, wherever it lies (NaN where `|θ|` does
-    /// not grow).
+    /// The root of the square-root extrapolation (kg/s), wherever it lies
+    /// (NaN where `|θ|` does not grow).
     pub root: f64,
     /// `(γ kg/s, Pe)` of the piece's last points on the grid (two, or one
     /// where the piece has one): the points the refinement starts from.
@@ -93,12 +90,18 @@ pub struct Resonance {
 }
 
 impl End {
+    /// The 1:2 resonance's γ (kg/s): the extrapolation's root where it lies
+    /// in the bracket, else `None`.
+    pub fn resonance(&self) -> Option<f64> {
+        (self.root >= self.gamma_lo && self.root <= self.gamma_hi).then_some(self.root)
+    }
+
     /// The 1:2 resonance it is, with the refined estimate's difference
     /// where `refined` has one; `None` for an end not classified.
     pub fn resonance_point(&self, refined: Option<&Result<End, String>>) -> Option<Resonance> {
-        let g = self.resonance?;
+        let g = self.resonance()?;
         let err = match refined {
-            Some(Ok(f)) => f.resonance.map(|h| (h - g).abs()),
+            Some(Ok(f)) => f.resonance().map(|h| (h - g).abs()),
             _ => None,
         };
         Some(Resonance {
@@ -132,7 +135,7 @@ impl End {
     /// where refined, the refined estimate and their difference; or an end
     /// not classified.
     pub fn note(&self, refined: Option<&Result<End, String>>) -> String {
-        let Some(g) = self.resonance else {
+        let Some(g) = self.resonance() else {
             return format!(
                 "{}: its end is not classified (the square-root extrapolation of π − |θ| gives γ {:.4e}, outside the bracket; the tracking may have failed for its own reasons)",
                 self.describe(),
@@ -141,7 +144,7 @@ impl End {
         };
         let err = match refined {
             None => String::new(),
-            Some(Ok(f)) => match f.resonance {
+            Some(Ok(f)) => match f.resonance() {
                 Some(h) => format!(
                     "; at N {}, dt {} s: γ ≈ {h:.4e}, so the resolution's error estimate is {:.1e} kg/s (the extrapolation's bracket is {:.1e} wide)",
                     f.n,
@@ -223,7 +226,6 @@ pub fn torus_end(
         arg_lo: b.multiplier_argument_rad.abs(),
         gamma_before: a.gamma_kg_s,
         arg_before: a.multiplier_argument_rad.abs(),
-        resonance: (root >= lo && root <= hi).then_some(root),
         root,
         from,
     })
